@@ -1,0 +1,14 @@
+add_library(fesarm_engine STATIC
+  integrator.cpp
+  sundials_integrators.cpp
+  model.cpp
+  forward_dynamics.cpp
+  arm_system.cpp
+  pd_controller.cpp
+  simulate.cpp
+  trajectory.cpp
+  atomic_file.cpp
+  config_reader.cpp)
+target_include_directories(fesarm_engine PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(fesarm_engine PUBLIC fesarm::muscles fesarm::thirdparty tomlplusplus::tomlplusplus)
+add_library(fesarm::engine ALIAS fesarm_engine)

@@ -1,0 +1,39 @@
+#pragma once
+// The arm (model + controller) as an OdeProblem for the integrators.
+// State vector layout:  y = [ q (nq) | u (nu) | muscle states | controller states ].
+#include <vector>
+
+#include "engine/controller.h"
+#include "engine/data.h"
+#include "engine/integrator.h"
+
+namespace fesarm {
+
+class ArmSystem final : public OdeProblem {
+ public:
+  ArmSystem(const Model& model, const Controller& controller);
+
+  int size() const override { return n_; }
+  int rhs(double t, const double* y, double* ydot) override;
+  int residual(double t, const double* y, const double* yp, double* r) override;
+
+  // Fill data() at (t, y) up to the muscle forces and controller outputs,
+  // without the Simbody acceleration stage (for recording samples).
+  void evaluate_outputs(double t, const double* y);
+  const Data& data() const { return data_; }
+  Data& data() { return data_; }
+
+  int muscle_offset() const { return nq_ + nu_; }
+  int controller_offset() const { return nq_ + nu_ + model_.num_muscle_states(); }
+  const Model& model() const { return model_; }
+
+ private:
+  void front_stages(double t, const double* y);  // paths, controller, forces
+  const Model& model_;
+  const Controller& controller_;
+  Data data_;
+  int nq_, nu_, n_;
+  std::vector<double> scratch_;  // size n_, for the residual form
+};
+
+}  // namespace fesarm

@@ -1,0 +1,33 @@
+#pragma once
+// A controller maps time, the sensed mechanical state and its own states to
+// muscle excitations (and optionally generalized forces, e.g. a robot's
+// assistance). Immutable: any memory (e.g. a PID integral) is a controller
+// state, integrated with the rest of the system.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace fesarm {
+
+struct ControllerInput {
+  double time_s;
+  const Eigen::VectorXd& q;   // generalized coordinates (rad)
+  const Eigen::VectorXd& u;   // generalized speeds (rad/s)
+  const double* x;            // controller states (num_states())
+};
+
+struct ControllerOutput {
+  Eigen::VectorXd& excitation;  // one per muscle; the controller writes all of them
+  Eigen::VectorXd& tau_Nm;      // generalized forces; preset to zero
+};
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  virtual int num_states() const { return 0; }
+  virtual std::vector<double> initial_states() const { return {}; }
+  virtual void compute(const ControllerInput& in, ControllerOutput& out) const = 0;
+  virtual void state_derivatives(const ControllerInput& in, double* xdot) const {}
+};
+
+}  // namespace fesarm

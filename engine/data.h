@@ -1,0 +1,28 @@
+#pragma once
+// Mutable per-evaluation quantities of a Model (MuJoCo's mjData): the Simbody
+// state and every scratch vector of the forward pipeline, allocated once in
+// make_data() so that the hot loop does not allocate. One Data per thread.
+#include <Eigen/Core>
+
+#include "engine/model.h"
+
+namespace fesarm {
+
+struct Data {
+  S::State state;                   // Simbody state (q, u and caches)
+  double time_s = 0.0;
+  Eigen::VectorXd q, u;             // generalized coordinates / speeds
+  Eigen::VectorXd muscle_length_m;  // per muscle
+  Eigen::VectorXd muscle_speed_mps; // dLm/dt
+  Eigen::MatrixXd moment_arm_m;     // muscles x nu, r = -dL/dq (R^T of eq. (1))
+  Eigen::VectorXd muscle_force_N;
+  Eigen::VectorXd excitation;       // controller output u in [0, 1] per muscle
+  Eigen::VectorXd external_tau_Nm;  // controller-applied generalized forces
+  Eigen::VectorXd tau_Nm;           // total applied generalized force
+  Eigen::VectorXd qdot, udot;
+  S::Vector mobility_forces;        // scratch handed to Simbody
+};
+
+Data make_data(const Model& model);
+
+}  // namespace fesarm

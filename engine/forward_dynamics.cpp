@@ -1,0 +1,102 @@
+#include "engine/forward_dynamics.h"
+
+#include <cmath>
+
+namespace fesarm {
+
+Data make_data(const Model& model) {
+  Data d;
+  d.state = model.default_state();
+  const int nq = model.nq(), nu = model.nu(), nm = model.num_muscles();
+  d.q = Eigen::VectorXd::Zero(nq);
+  d.u = Eigen::VectorXd::Zero(nu);
+  d.muscle_length_m = Eigen::VectorXd::Zero(nm);
+  d.muscle_speed_mps = Eigen::VectorXd::Zero(nm);
+  d.moment_arm_m = Eigen::MatrixXd::Zero(nm, nu);
+  d.muscle_force_N = Eigen::VectorXd::Zero(nm);
+  d.excitation = Eigen::VectorXd::Zero(nm);
+  d.external_tau_Nm = Eigen::VectorXd::Zero(nu);
+  d.tau_Nm = Eigen::VectorXd::Zero(nu);
+  d.qdot = Eigen::VectorXd::Zero(nq);
+  d.udot = Eigen::VectorXd::Zero(nu);
+  d.mobility_forces.resize(nu);
+  d.mobility_forces = 0.0;
+  return d;
+}
+
+void compute_muscle_paths(const Model& model, Data& data) {
+  const int nu = model.nu();
+  for (int i = 0; i < model.num_muscles(); ++i) {
+    double r[64];  // moment arms of one muscle; nu <= 64 checked below
+    if (nu > 64) throw std::length_error("more than 64 mobilities");
+    model.path(i).compute(data.q, data.muscle_length_m[i], r);
+    double speed = 0.0;
+    for (int j = 0; j < nu; ++j) {
+      data.moment_arm_m(i, j) = r[j];
+      speed -= r[j] * data.u[j];  // dL/dt = -sum r_j qdot_j
+    }
+    data.muscle_speed_mps[i] = speed;
+  }
+}
+
+void compute_muscle_forces(const Model& model, const double* muscle_x, Data& data) {
+  for (int i = 0; i < model.num_muscles(); ++i)
+    data.muscle_force_N[i] =
+        model.muscle(i).force_N(muscle_x + model.muscle_state_offset(i), data.muscle_length_m[i]);
+}
+
+void compute_generalized_forces(const Model& model, Data& data) {
+  // eq. (1), Jagodnik 2010: tau = R(phi) F + C_friction
+  data.tau_Nm.noalias() = data.moment_arm_m.transpose() * data.muscle_force_N;
+  const auto& fr = model.friction();
+  for (int j = 0; j < model.nu(); ++j) {
+    if (fr[static_cast<std::size_t>(j)].torque_Nm > 0.0)
+      data.tau_Nm[j] -= fr[static_cast<std::size_t>(j)].torque_Nm *
+                        std::tanh(data.u[j] / fr[static_cast<std::size_t>(j)].smoothing_speed_radps);
+    data.tau_Nm[j] += data.external_tau_Nm[j];
+  }
+}
+
+void compute_accelerations(const Model& model, Data& data) {
+  S::State& s = data.state;
+  s.setTime(data.time_s);
+  S::Vector& q = s.updQ();
+  for (int i = 0; i < model.nq(); ++i) q[i] = data.q[i];
+  S::Vector& u = s.updU();
+  for (int i = 0; i < model.nu(); ++i) u[i] = data.u[i];
+  for (int i = 0; i < model.nu(); ++i) data.mobility_forces[i] = data.tau_Nm[i];
+  model.applied_forces().setAllMobilityForces(s, data.mobility_forces);
+  model.system().realize(s, S::Stage::Acceleration);
+  const S::Vector& qdot = s.getQDot();
+  for (int i = 0; i < model.nq(); ++i) data.qdot[i] = qdot[i];
+  const S::Vector& udot = s.getUDot();
+  for (int i = 0; i < model.nu(); ++i) data.udot[i] = udot[i];
+}
+
+void compute_muscle_derivatives(const Model& model, const double* x, const Data& data,
+                                double* xdot) {
+  for (int i = 0; i < model.num_muscles(); ++i) {
+    const int o = model.muscle_state_offset(i);
+    model.muscle(i).derivatives(x + o, data.excitation[i],
+                                {data.muscle_length_m[i], data.muscle_speed_mps[i]}, xdot + o);
+  }
+}
+
+void compute_muscle_residuals(const Model& model, const double* x, const double* xdot,
+                              const Data& data, double* r) {
+  for (int i = 0; i < model.num_muscles(); ++i) {
+    const int o = model.muscle_state_offset(i);
+    model.muscle(i).residual(x + o, xdot + o, data.excitation[i],
+                             {data.muscle_length_m[i], data.muscle_speed_mps[i]}, r + o);
+  }
+}
+
+double kinetic_energy_J(const Model& model, Data& data) {
+  S::State& s = data.state;
+  for (int i = 0; i < model.nq(); ++i) s.updQ()[i] = data.q[i];
+  for (int i = 0; i < model.nu(); ++i) s.updU()[i] = data.u[i];
+  model.system().realize(s, S::Stage::Velocity);
+  return model.matter().calcKineticEnergy(s);
+}
+
+}  // namespace fesarm

@@ -1,0 +1,42 @@
+#include "engine/integrator.h"
+
+#include <cmath>
+#include <vector>
+
+#include "engine/sundials_integrators.h"
+
+namespace fesarm {
+
+int OdeProblem::residual(double t, const double* y, const double* yp, double* r) {
+  const int n = size();
+  std::vector<double> f(static_cast<std::size_t>(n));
+  const int flag = rhs(t, y, f.data());
+  if (flag != 0) return flag;
+  for (int i = 0; i < n; ++i) r[i] = yp[i] - f[static_cast<std::size_t>(i)];
+  return 0;
+}
+
+void validate(const IntegratorSettings& s) {
+  if (s.method != "cvode" && s.method != "ida")
+    throw std::invalid_argument("integrator.method = '" + s.method +
+                                "' is unknown (known: cvode, ida)");
+  auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  if (!positive(s.relative_tolerance) || s.relative_tolerance >= 1.0)
+    throw std::invalid_argument("integrator.rtol must be in (0, 1)");
+  if (!positive(s.absolute_tolerance))
+    throw std::invalid_argument("integrator.atol must be positive");
+  if (s.max_steps_per_output < 1) throw std::invalid_argument("integrator.max_steps must be >= 1");
+  if (!(s.max_step_s >= 0.0) || !std::isfinite(s.max_step_s))
+    throw std::invalid_argument("integrator.max_step_s must be >= 0");
+  if (s.max_order < 1 || s.max_order > 5)
+    throw std::invalid_argument("integrator.max_order must be in [1, 5]");
+}
+
+std::unique_ptr<Integrator> make_integrator(const IntegratorSettings& settings,
+                                            OdeProblem& problem) {
+  validate(settings);
+  if (settings.method == "ida") return make_ida_integrator(settings, problem);
+  return make_cvode_integrator(settings, problem);
+}
+
+}  // namespace fesarm

@@ -1,0 +1,61 @@
+#pragma once
+// Integrators over a generic ODE/DAE problem. The integrator knows nothing
+// of arms or muscles: it sees a state vector y and a right-hand side (or an
+// implicit residual).
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+namespace fesarm {
+
+class OdeProblem {
+ public:
+  virtual ~OdeProblem() = default;
+  virtual int size() const = 0;
+  // Explicit form ydot = f(t, y). Return 0 on success, > 0 for a recoverable
+  // failure (the integrator retries with a smaller step), < 0 to abort.
+  virtual int rhs(double t, const double* y, double* ydot) = 0;
+  // Implicit form r(t, y, yp) = 0. Default: r = yp - f(t, y).
+  virtual int residual(double t, const double* y, const double* yp, double* r);
+};
+
+struct IntegratorSettings {
+  std::string method = "cvode";   // "cvode" (BDF, default) or "ida" (implicit DAE form)
+  double relative_tolerance = 1e-6;
+  double absolute_tolerance = 1e-8;
+  long max_steps_per_output = 20000;
+  double max_step_s = 0.0;        // 0 = no limit
+  int max_order = 5;
+};
+
+struct IntegratorStats {
+  long steps = 0;
+  long rhs_evaluations = 0;        // including those for finite-difference Jacobians
+  long jacobian_evaluations = 0;
+  long error_test_failures = 0;
+  long nonlinear_convergence_failures = 0;
+};
+
+// Thrown when the integrator cannot continue; the message names the
+// method, the time reached and the solver's own reason.
+class IntegrationError : public std::runtime_error {
+ public:
+  IntegrationError(const std::string& what, double t) : std::runtime_error(what), time_s(t) {}
+  double time_s;
+};
+
+class Integrator {
+ public:
+  virtual ~Integrator() = default;
+  virtual void initialize(double t0, const double* y0) = 0;
+  // Advance to t_out and write y(t_out) (interpolated) into y_out.
+  virtual void advance(double t_out, double* y_out) = 0;
+  virtual IntegratorStats stats() const = 0;
+};
+
+// Throws std::invalid_argument for an unknown method or bad tolerances.
+std::unique_ptr<Integrator> make_integrator(const IntegratorSettings& settings,
+                                            OdeProblem& problem);
+void validate(const IntegratorSettings& settings);
+
+}  // namespace fesarm

@@ -1,0 +1,46 @@
+#include "engine/model.h"
+
+#include <stdexcept>
+
+namespace fesarm {
+
+// The subsystem handles are bound to system_ in the constructor body order:
+// system_ first, then the handles (declaration order in model.h).
+Model::Model()
+    : system_(std::make_unique<S::MultibodySystem>()),
+      matter_(*system_),
+      forces_(*system_),
+      applied_(forces_, matter_) {}
+
+std::shared_ptr<const Model> build_model(ModelSpec spec) {
+  if (!spec.add_multibody) throw std::invalid_argument("model '" + spec.name + "' has no multibody");
+  std::shared_ptr<Model> m(new Model());
+  m->name_ = spec.name;
+  spec.add_multibody(m->matter_, m->forces_);
+  m->default_state_ = m->system_->realizeTopology();
+  m->system_->realizeModel(m->default_state_);
+  m->nq_ = m->default_state_.getNQ();
+  m->nu_ = m->default_state_.getNU();
+  if (static_cast<int>(spec.coordinate_names.size()) != m->nu_)
+    throw std::invalid_argument("model '" + spec.name + "': coordinate names do not match the mobilities");
+  if (!spec.friction.empty() && static_cast<int>(spec.friction.size()) != m->nu_)
+    throw std::invalid_argument("model '" + spec.name + "': friction needs one entry per mobility");
+  if (spec.friction.empty()) spec.friction.assign(static_cast<std::size_t>(m->nu_), JointFriction{});
+  for (const JointFriction& f : spec.friction)
+    if (!(f.torque_Nm >= 0.0) || !(f.smoothing_speed_radps > 0.0))
+      throw std::invalid_argument("model '" + spec.name + "': friction torque must be >= 0 and smoothing > 0");
+  int offset = 0;
+  for (const MuscleUnit& mu : spec.muscles) {
+    if (!mu.muscle || !mu.path) throw std::invalid_argument("model '" + spec.name + "': muscle without model or path");
+    m->muscle_state_offsets_.push_back(offset);
+    offset += mu.muscle->num_states();
+  }
+  m->num_muscle_states_ = offset;
+  m->muscles_ = std::move(spec.muscles);
+  m->coordinate_names_ = std::move(spec.coordinate_names);
+  m->friction_ = std::move(spec.friction);
+  m->parameters_ = std::move(spec.parameters);
+  return m;
+}
+
+}  // namespace fesarm

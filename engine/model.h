@@ -1,0 +1,89 @@
+#pragma once
+// The immutable fesarm model: a Simbody multibody system plus muscles (each a
+// muscle model with a path) and joint friction. Built once by build_model()
+// from a ModelSpec; never changed afterwards. All mutable quantities live in
+// Data (data.h).
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Simbody.h>
+
+#include "engine/muscle_path.h"
+#include "muscles/muscle_model.h"
+
+namespace fesarm {
+
+namespace S = SimTK;
+
+struct MuscleUnit {
+  std::unique_ptr<const MuscleModel> muscle;
+  std::unique_ptr<const MusclePath> path;
+};
+
+// Coulomb friction regularised by tanh: tau = -T tanh(qdot/eps). A smooth
+// model (no stick-slip events); an arm under a torque below T creeps at
+// eps*atanh(tau/T) rad/s, negligible for eps = 1e-4 rad/s.
+struct JointFriction {
+  double torque_Nm = 0.0;
+  double smoothing_speed_radps = 1e-4;
+};
+
+struct ModelSpec {
+  std::string name;
+  // Adds the arm's bodies, mobilizers, constraints and gravity to the empty
+  // subsystems. Called once, by build_model().
+  std::function<void(S::SimbodyMatterSubsystem&, S::GeneralForceSubsystem&)> add_multibody;
+  std::vector<std::string> coordinate_names;   // one per generalized speed
+  std::vector<MuscleUnit> muscles;
+  std::vector<JointFriction> friction;          // empty, or one per generalized speed
+  // Every effective parameter of the arm (for the machine-readable record).
+  std::map<std::string, double> parameters;
+};
+
+class Model {
+ public:
+  Model(const Model&) = delete;
+  Model& operator=(const Model&) = delete;
+
+  const std::string& name() const { return name_; }
+  const S::MultibodySystem& system() const { return *system_; }
+  const S::SimbodyMatterSubsystem& matter() const { return matter_; }
+  const S::Force::DiscreteForces& applied_forces() const { return applied_; }
+  const S::State& default_state() const { return default_state_; }
+
+  int nq() const { return nq_; }
+  int nu() const { return nu_; }
+  int num_muscles() const { return static_cast<int>(muscles_.size()); }
+  int num_muscle_states() const { return num_muscle_states_; }
+  int muscle_state_offset(int i) const { return muscle_state_offsets_[static_cast<std::size_t>(i)]; }
+  const MuscleModel& muscle(int i) const { return *muscles_[static_cast<std::size_t>(i)].muscle; }
+  const MusclePath& path(int i) const { return *muscles_[static_cast<std::size_t>(i)].path; }
+  const std::vector<std::string>& coordinate_names() const { return coordinate_names_; }
+  const std::vector<JointFriction>& friction() const { return friction_; }
+  const std::map<std::string, double>& parameters() const { return parameters_; }
+
+ private:
+  friend std::shared_ptr<const Model> build_model(ModelSpec spec);
+  Model();
+
+  std::string name_;
+  std::unique_ptr<S::MultibodySystem> system_;
+  S::SimbodyMatterSubsystem matter_;
+  S::GeneralForceSubsystem forces_;
+  S::Force::DiscreteForces applied_;
+  S::State default_state_;
+  int nq_ = 0, nu_ = 0, num_muscle_states_ = 0;
+  std::vector<MuscleUnit> muscles_;
+  std::vector<int> muscle_state_offsets_;
+  std::vector<std::string> coordinate_names_;
+  std::vector<JointFriction> friction_;
+  std::map<std::string, double> parameters_;
+};
+
+// Throws std::invalid_argument if the spec is inconsistent.
+std::shared_ptr<const Model> build_model(ModelSpec spec);
+
+}  // namespace fesarm

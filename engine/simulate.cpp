@@ -1,0 +1,72 @@
+#include "engine/simulate.h"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "engine/forward_dynamics.h"
+
+namespace fesarm {
+
+std::vector<double> initial_state(const ArmSystem& system, const InitialCondition& ic,
+                                  const Controller& controller) {
+  const Model& model = system.model();
+  if (ic.q_rad.size() != model.nq())
+    throw std::invalid_argument("initial posture needs " + std::to_string(model.nq()) + " angles");
+  if (ic.u_radps.size() != 0 && ic.u_radps.size() != model.nu())
+    throw std::invalid_argument("initial speeds need " + std::to_string(model.nu()) + " values");
+  if (!ic.q_rad.allFinite() || (ic.u_radps.size() && !ic.u_radps.allFinite()))
+    throw std::invalid_argument("initial state must be finite");
+  std::vector<double> y(static_cast<std::size_t>(system.size()), 0.0);
+  for (int i = 0; i < model.nq(); ++i) y[static_cast<std::size_t>(i)] = ic.q_rad[i];
+  for (int i = 0; ic.u_radps.size() && i < model.nu(); ++i)
+    y[static_cast<std::size_t>(model.nq() + i)] = ic.u_radps[i];
+  Data d = make_data(model);
+  d.q = ic.q_rad;
+  compute_muscle_paths(model, d);
+  for (int i = 0; i < model.num_muscles(); ++i)
+    model.muscle(i).equilibrium_states(
+        ic.initial_activation, d.muscle_length_m[i],
+        y.data() + system.muscle_offset() + model.muscle_state_offset(i));
+  const std::vector<double> xc = controller.initial_states();
+  for (std::size_t i = 0; i < xc.size(); ++i)
+    y[static_cast<std::size_t>(system.controller_offset()) + i] = xc[i];
+  return y;
+}
+
+void validate(const SimulationSettings& s) {
+  if (!(s.duration_s > 0.0) || !std::isfinite(s.duration_s))
+    throw std::invalid_argument("duration must be positive and finite");
+  if (!(s.output_interval_s > 0.0) || s.output_interval_s > s.duration_s)
+    throw std::invalid_argument("output interval must be in (0, duration]");
+  validate(s.integrator);
+}
+
+SimulationStats simulate(const Model& model, const Controller& controller,
+                         const InitialCondition& ic, const SimulationSettings& settings,
+                         SampleObserver* observer) {
+  validate(settings);
+  const auto wall0 = std::chrono::steady_clock::now();
+  ArmSystem system(model, controller);
+  std::vector<double> y = initial_state(system, ic, controller);
+  auto integrator = make_integrator(settings.integrator, system);
+  integrator->initialize(0.0, y.data());
+  const long n_out = std::lround(settings.duration_s / settings.output_interval_s);
+  SimulationStats stats;
+  for (long k = 0; k <= n_out; ++k) {
+    const double t = (k == n_out) ? settings.duration_s
+                                  : static_cast<double>(k) * settings.output_interval_s;
+    integrator->advance(t, y.data());
+    if (observer) {
+      system.evaluate_outputs(t, y.data());
+      observer->on_sample(t, system, y.data());
+    }
+    ++stats.samples;
+  }
+  stats.integrator = integrator->stats();
+  stats.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return stats;
+}
+
+}  // namespace fesarm

@@ -1,0 +1,51 @@
+#pragma once
+// One simulated movement: initial state with muscles in equilibrium, then
+// integration with samples on a fixed output grid handed to an observer.
+#include <Eigen/Core>
+
+#include "engine/arm_system.h"
+#include "engine/integrator.h"
+
+namespace fesarm {
+
+struct InitialCondition {
+  Eigen::VectorXd q_rad;     // nq
+  Eigen::VectorXd u_radps;   // nu (zero if empty)
+  // Initial activation of every muscle. 0 = relaxed (rule: tendon exactly at
+  // its slack length, zero force); > 0: fibre-tendon equilibrium at rest.
+  double initial_activation = 0.0;
+};
+
+struct SimulationSettings {
+  double duration_s = 2.0;
+  double output_interval_s = 0.001;
+  IntegratorSettings integrator;
+};
+
+class SampleObserver {
+ public:
+  virtual ~SampleObserver() = default;
+  // Called at t = 0, dt, 2 dt, ..., duration with data() filled up to the
+  // muscle forces and controller outputs, and y the full state vector.
+  virtual void on_sample(double t, const ArmSystem& system, const double* y) = 0;
+};
+
+struct SimulationStats {
+  IntegratorStats integrator;
+  long samples = 0;
+  double wall_time_s = 0.0;
+};
+
+// The initial state vector y0 (throws std::domain_error if a muscle has no
+// equilibrium at the start posture).
+std::vector<double> initial_state(const ArmSystem& system, const InitialCondition& ic,
+                                  const Controller& controller);
+
+void validate(const SimulationSettings& settings);
+
+// Throws IntegrationError if the integrator fails.
+SimulationStats simulate(const Model& model, const Controller& controller,
+                         const InitialCondition& ic, const SimulationSettings& settings,
+                         SampleObserver* observer);
+
+}  // namespace fesarm

@@ -1,0 +1,240 @@
+// CVODE (BDF, Newton, dense direct solver with difference-quotient Jacobian)
+// and IDA (the same on the implicit residual). SUNDIALS 6 API.
+//
+// Link-order note: this file must resolve N_V*/SUN* to SUNDIALS 6, not to
+// the old copies inside Simbody's libSimTKmath (see cmake/Dependencies.cmake).
+#include "engine/sundials_integrators.h"
+
+#include <cmath>
+#include <exception>
+#include <sstream>
+
+#include <cvode/cvode.h>
+#include <ida/ida.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+namespace fesarm {
+namespace {
+
+// RAII owners of the SUNDIALS objects.
+struct Sundials {
+  SUNContext ctx = nullptr;
+  N_Vector y = nullptr;
+  N_Vector yp = nullptr;
+  SUNMatrix A = nullptr;
+  SUNLinearSolver LS = nullptr;
+  explicit Sundials(int n, bool with_yp) {
+    if (SUNContext_Create(nullptr, &ctx) != 0) throw std::runtime_error("SUNContext_Create failed");
+    y = N_VNew_Serial(n, ctx);
+    if (with_yp) yp = N_VNew_Serial(n, ctx);
+    A = SUNDenseMatrix(n, n, ctx);
+    LS = SUNLinSol_Dense(y, A, ctx);
+    if (!y || !A || !LS || (with_yp && !yp)) throw std::runtime_error("SUNDIALS allocation failed");
+  }
+  ~Sundials() {
+    if (LS) SUNLinSolFree(LS);
+    if (A) SUNMatDestroy(A);
+    if (yp) N_VDestroy(yp);
+    if (y) N_VDestroy(y);
+    if (ctx) SUNContext_Free(&ctx);
+  }
+  Sundials(const Sundials&) = delete;
+  Sundials& operator=(const Sundials&) = delete;
+};
+
+// Shared callback glue: calls the problem, converts exceptions and
+// non-finite outputs into SUNDIALS return codes, remembers the first error.
+struct Callback {
+  OdeProblem* problem = nullptr;
+  std::exception_ptr error;
+  int n = 0;
+  int finish(int flag, const double* out) {
+    if (flag != 0) return flag;
+    for (int i = 0; i < n; ++i)
+      if (!std::isfinite(out[i])) return 1;  // recoverable: retry smaller step
+    return 0;
+  }
+};
+
+std::string sundials_message(const char* method, const char* what, int flag, double t,
+                             const char* flag_name) {
+  std::ostringstream msg;
+  msg << method << " failed at t = " << t << " s: " << what << " (" << flag_name << ", flag "
+      << flag << ")";
+  return msg.str();
+}
+
+class CvodeIntegrator final : public Integrator {
+ public:
+  CvodeIntegrator(const IntegratorSettings& s, OdeProblem& p)
+      : settings_(s), n_(p.size()), sun_(n_, false) {
+    cb_.problem = &p;
+    cb_.n = n_;
+  }
+  ~CvodeIntegrator() override {
+    if (mem_) CVodeFree(&mem_);
+  }
+
+  void initialize(double t0, const double* y0) override {
+    if (mem_) CVodeFree(&mem_);
+    double* y = N_VGetArrayPointer(sun_.y);
+    for (int i = 0; i < n_; ++i) y[i] = y0[i];
+    mem_ = CVodeCreate(CV_BDF, sun_.ctx);
+    if (!mem_) throw std::runtime_error("CVodeCreate failed");
+    check(CVodeInit(mem_, &CvodeIntegrator::f, t0, sun_.y), "CVodeInit");
+    check(CVodeSetUserData(mem_, &cb_), "CVodeSetUserData");
+    check(CVodeSStolerances(mem_, settings_.relative_tolerance, settings_.absolute_tolerance),
+          "CVodeSStolerances");
+    check(CVodeSetLinearSolver(mem_, sun_.LS, sun_.A), "CVodeSetLinearSolver");
+    check(CVodeSetMaxNumSteps(mem_, settings_.max_steps_per_output), "CVodeSetMaxNumSteps");
+    check(CVodeSetMaxOrd(mem_, settings_.max_order), "CVodeSetMaxOrd");
+    if (settings_.max_step_s > 0.0) check(CVodeSetMaxStep(mem_, settings_.max_step_s), "CVodeSetMaxStep");
+    t_ = t0;
+  }
+
+  void advance(double t_out, double* y_out) override {
+    if (t_out > t_) {
+      const int flag = CVode(mem_, t_out, sun_.y, &t_, CV_NORMAL);
+      if (cb_.error) std::rethrow_exception(cb_.error);
+      if (flag < 0)
+        throw IntegrationError(sundials_message("CVODE", "cannot advance", flag, t_,
+                                                CVodeGetReturnFlagName(flag)),
+                               t_);
+    }
+    const double* y = N_VGetArrayPointer(sun_.y);
+    for (int i = 0; i < n_; ++i) y_out[i] = y[i];
+  }
+
+  IntegratorStats stats() const override {
+    IntegratorStats st;
+    long v = 0;
+    CVodeGetNumSteps(mem_, &v); st.steps = v;
+    long rhs = 0, lin_rhs = 0;
+    CVodeGetNumRhsEvals(mem_, &rhs);
+    CVodeGetNumLinRhsEvals(mem_, &lin_rhs);
+    st.rhs_evaluations = rhs + lin_rhs;
+    CVodeGetNumJacEvals(mem_, &v); st.jacobian_evaluations = v;
+    CVodeGetNumErrTestFails(mem_, &v); st.error_test_failures = v;
+    CVodeGetNumNonlinSolvConvFails(mem_, &v); st.nonlinear_convergence_failures = v;
+    return st;
+  }
+
+ private:
+  static int f(realtype t, N_Vector y, N_Vector ydot, void* user) {
+    auto* cb = static_cast<Callback*>(user);
+    try {
+      double* out = N_VGetArrayPointer(ydot);
+      return cb->finish(cb->problem->rhs(t, N_VGetArrayPointer(y), out), out);
+    } catch (...) {
+      if (!cb->error) cb->error = std::current_exception();
+      return -1;
+    }
+  }
+  void check(int flag, const char* what) const {
+    if (flag < 0) throw std::runtime_error(std::string("CVODE set-up: ") + what + " failed");
+  }
+
+  IntegratorSettings settings_;
+  int n_;
+  Sundials sun_;
+  Callback cb_;
+  void* mem_ = nullptr;
+  double t_ = 0.0;
+};
+
+class IdaIntegrator final : public Integrator {
+ public:
+  IdaIntegrator(const IntegratorSettings& s, OdeProblem& p)
+      : settings_(s), n_(p.size()), sun_(n_, true) {
+    cb_.problem = &p;
+    cb_.n = n_;
+  }
+  ~IdaIntegrator() override {
+    if (mem_) IDAFree(&mem_);
+  }
+
+  void initialize(double t0, const double* y0) override {
+    if (mem_) IDAFree(&mem_);
+    double* y = N_VGetArrayPointer(sun_.y);
+    double* yp = N_VGetArrayPointer(sun_.yp);
+    for (int i = 0; i < n_; ++i) y[i] = y0[i];
+    // Consistent initial derivative from the explicit form.
+    const int flag = cb_.problem->rhs(t0, y, yp);
+    if (flag != 0) throw IntegrationError("IDA: right-hand side failed at the initial state", t0);
+    mem_ = IDACreate(sun_.ctx);
+    if (!mem_) throw std::runtime_error("IDACreate failed");
+    check(IDAInit(mem_, &IdaIntegrator::res, t0, sun_.y, sun_.yp), "IDAInit");
+    check(IDASetUserData(mem_, &cb_), "IDASetUserData");
+    check(IDASStolerances(mem_, settings_.relative_tolerance, settings_.absolute_tolerance),
+          "IDASStolerances");
+    check(IDASetLinearSolver(mem_, sun_.LS, sun_.A), "IDASetLinearSolver");
+    check(IDASetMaxNumSteps(mem_, settings_.max_steps_per_output), "IDASetMaxNumSteps");
+    check(IDASetMaxOrd(mem_, settings_.max_order), "IDASetMaxOrd");
+    if (settings_.max_step_s > 0.0) check(IDASetMaxStep(mem_, settings_.max_step_s), "IDASetMaxStep");
+    t_ = t0;
+  }
+
+  void advance(double t_out, double* y_out) override {
+    if (t_out > t_) {
+      const int flag = IDASolve(mem_, t_out, &t_, sun_.y, sun_.yp, IDA_NORMAL);
+      if (cb_.error) std::rethrow_exception(cb_.error);
+      if (flag < 0)
+        throw IntegrationError(sundials_message("IDA", "cannot advance", flag, t_,
+                                                IDAGetReturnFlagName(flag)),
+                               t_);
+    }
+    const double* y = N_VGetArrayPointer(sun_.y);
+    for (int i = 0; i < n_; ++i) y_out[i] = y[i];
+  }
+
+  IntegratorStats stats() const override {
+    IntegratorStats st;
+    long v = 0;
+    IDAGetNumSteps(mem_, &v); st.steps = v;
+    long res = 0, lin_res = 0;
+    IDAGetNumResEvals(mem_, &res);
+    IDAGetNumLinResEvals(mem_, &lin_res);
+    st.rhs_evaluations = res + lin_res;
+    IDAGetNumJacEvals(mem_, &v); st.jacobian_evaluations = v;
+    IDAGetNumErrTestFails(mem_, &v); st.error_test_failures = v;
+    IDAGetNumNonlinSolvConvFails(mem_, &v); st.nonlinear_convergence_failures = v;
+    return st;
+  }
+
+ private:
+  static int res(realtype t, N_Vector y, N_Vector yp, N_Vector r, void* user) {
+    auto* cb = static_cast<Callback*>(user);
+    try {
+      double* out = N_VGetArrayPointer(r);
+      return cb->finish(
+          cb->problem->residual(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp), out), out);
+    } catch (...) {
+      if (!cb->error) cb->error = std::current_exception();
+      return -1;
+    }
+  }
+  void check(int flag, const char* what) const {
+    if (flag < 0) throw std::runtime_error(std::string("IDA set-up: ") + what + " failed");
+  }
+
+  IntegratorSettings settings_;
+  int n_;
+  Sundials sun_;
+  Callback cb_;
+  void* mem_ = nullptr;
+  double t_ = 0.0;
+};
+
+}  // namespace
+
+std::unique_ptr<Integrator> make_cvode_integrator(const IntegratorSettings& s, OdeProblem& p) {
+  return std::make_unique<CvodeIntegrator>(s, p);
+}
+std::unique_ptr<Integrator> make_ida_integrator(const IntegratorSettings& s, OdeProblem& p) {
+  return std::make_unique<IdaIntegrator>(s, p);
+}
+
+}  // namespace fesarm

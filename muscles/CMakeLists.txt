@@ -1,0 +1,8 @@
+add_library(fesarm_muscles STATIC
+  muscle_model.cpp
+  muscle_registry.cpp
+  hill_curves.cpp
+  mclean2003_muscle.cpp
+  builtin_muscles.cpp)
+target_include_directories(fesarm_muscles PUBLIC ${PROJECT_SOURCE_DIR})
+add_library(fesarm::muscles ALIAS fesarm_muscles)

@@ -1,0 +1,11 @@
+#include "muscles/mclean2003_muscle.h"
+#include "muscles/muscle_registry.h"
+
+namespace fesarm {
+
+// One line per shipped muscle model.
+void register_builtin_muscles(MuscleRegistry& registry) {
+  registry.add(McLean2003Muscle::type_info());
+}
+
+}  // namespace fesarm

@@ -1,0 +1,10 @@
+add_library(fesarm_studies STATIC
+  jagodnik2010/reaching_metrics.cpp
+  jagodnik2010/reach_config.cpp
+  simulate_command.cpp)
+target_include_directories(fesarm_studies PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(fesarm_studies PUBLIC fesarm::optimisation fesarm::arm_models fesarm::engine)
+add_library(fesarm::studies ALIAS fesarm_studies)
+
+add_executable(fesarm fesarm_main.cpp)
+target_link_libraries(fesarm PRIVATE fesarm::studies CLI11::CLI11)

@@ -1,0 +1,129 @@
+#include "studies/jagodnik2010/reach_config.h"
+
+#include <cmath>
+
+namespace fesarm {
+
+namespace {
+constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
+
+toml::array to_array(const Eigen::VectorXd& v) {
+  toml::array a;
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v[i]);
+  return a;
+}
+toml::array to_array(const Eigen::MatrixXd& m) {
+  toml::array a;
+  for (Eigen::Index r = 0; r < m.rows(); ++r) a.push_back(to_array(Eigen::VectorXd(m.row(r).transpose())));
+  return a;
+}
+}  // namespace
+
+ReachSetup read_reach_setup(const Config& c, const MuscleRegistry& registry) {
+  ReachSetup s;
+  const auto& muscles = jagodnik2010_muscles();
+
+  c.string("arm.model", "jagodnik2010", {"jagodnik2010"});
+  s.arm.mass_scale = c.number("arm.mass_scale", 1.0, 0.0, 100.0, true);
+  s.arm.friction_Nm = c.number("arm.friction_Nm", 0.0, 0.0, 100.0);
+  s.arm.friction_smoothing_radps = c.number("arm.friction_smoothing_radps", 1e-4, 0.0, 10.0, true);
+  for (const std::string& name : c.keys_of("arm.strength_scale")) {
+    std::size_t idx = muscles.size();
+    for (std::size_t i = 0; i < muscles.size(); ++i)
+      if (name == muscles[i].name) idx = i;
+    if (idx == muscles.size()) {
+      std::string known;
+      for (const auto& m : muscles) known += std::string(known.empty() ? "" : ", ") + m.name;
+      c.fail("arm.strength_scale." + name, "unknown muscle (known: " + known + ")");
+    }
+    s.arm.strength_scale[idx] = c.number("arm.strength_scale." + name, 1.0, 0.0, 10.0);
+  }
+
+  s.arm.muscle_model = c.string("muscle.model", "mclean2003", registry.names());
+  const MuscleTypeInfo& info = registry.get(s.arm.muscle_model);
+  for (const std::string& key : c.keys_of("muscle.constants")) {
+    const ConstantSpec* spec = nullptr;
+    for (const ConstantSpec& cs : info.constants)
+      if (cs.key == key) spec = &cs;
+    if (!spec) {
+      std::string known;
+      for (const ConstantSpec& cs : info.constants) known += (known.empty() ? "" : ", ") + cs.key;
+      c.fail("muscle.constants." + key,
+             "unknown constant of muscle model '" + info.name + "' (known: " + known + ")");
+    }
+    s.arm.muscle_constants[key] =
+        c.number("muscle.constants." + key, spec->default_value, spec->min_value, spec->max_value);
+  }
+
+  s.controller_type = c.string("controller.type", "pd", {"pd", "pid"});
+  const auto g = c.matrix("controller.gains", 6, 4, -1e3, 1e3);
+  s.gains.resize(6, 4);
+  for (int r = 0; r < 6; ++r)
+    for (int k = 0; k < 4; ++k) s.gains(r, k) = g[static_cast<std::size_t>(r)][static_cast<std::size_t>(k)];
+  if (s.controller_type == "pid") {
+    const auto gi = c.matrix("controller.integral_gains", 6, 2, -1e3, 1e3);
+    s.integral_gains.resize(6, 2);
+    for (int r = 0; r < 6; ++r)
+      for (int k = 0; k < 2; ++k)
+        s.integral_gains(r, k) = gi[static_cast<std::size_t>(r)][static_cast<std::size_t>(k)];
+  }
+
+  const auto start = c.numbers("task.start_deg", std::vector<double>{20, 20}, 2, -180, 180);
+  const auto target = c.numbers("task.target_deg", std::vector<double>{80, 80}, 2, -180, 180);
+  s.start_deg << start[0], start[1];
+  s.target_deg << target[0], target[1];
+  s.simulation.duration_s = c.number("task.duration_s", 2.0, 0.0, 600.0, true);
+  s.initial.initial_activation = c.number("task.initial_activation", 0.0, 0.0, 1.0);
+  s.success_band_deg = c.number("task.success_band_deg", 5.0, 0.0, 180.0, true);
+  s.initial.q_rad = s.start_deg * kRadPerDeg;
+  s.initial.u_radps = Eigen::VectorXd::Zero(2);
+
+  IntegratorSettings& in = s.simulation.integrator;
+  in.method = c.string("integrator.method", "cvode", {"cvode", "ida"});
+  in.relative_tolerance = c.number("integrator.rtol", 1e-6, 0.0, 0.1, true);
+  in.absolute_tolerance = c.number("integrator.atol", 1e-8, 0.0, 1.0, true);
+  in.max_steps_per_output = c.integer("integrator.max_steps", 20000, 1, 100000000);
+  in.max_step_s = c.number("integrator.max_step_s", 0.0, 0.0, 10.0);
+  in.max_order = static_cast<int>(c.integer("integrator.max_order", 5, 1, 5));
+  s.simulation.output_interval_s = c.number("integrator.output_interval_s", 0.001, 0.0, 1.0, true);
+  if (s.simulation.output_interval_s > s.simulation.duration_s)
+    c.fail("integrator.output_interval_s", "must not exceed task.duration_s");
+
+  c.reject_unknown();
+  return s;
+}
+
+toml::table effective_config(const ReachSetup& s, const MuscleRegistry& registry) {
+  const auto& muscles = jagodnik2010_muscles();
+  toml::table strength;
+  for (std::size_t i = 0; i < muscles.size(); ++i) strength.insert(muscles[i].name, s.arm.strength_scale[i]);
+  toml::table constants;
+  for (const auto& [k, v] : registry.resolve_constants(s.arm.muscle_model, s.arm.muscle_constants))
+    constants.insert(k, v);
+  toml::table controller{{"type", s.controller_type}, {"gains", to_array(s.gains)}};
+  if (s.controller_type == "pid") controller.insert("integral_gains", to_array(s.integral_gains));
+  const IntegratorSettings& in = s.simulation.integrator;
+  return toml::table{
+      {"arm", toml::table{{"model", "jagodnik2010"},
+                          {"mass_scale", s.arm.mass_scale},
+                          {"friction_Nm", s.arm.friction_Nm},
+                          {"friction_smoothing_radps", s.arm.friction_smoothing_radps},
+                          {"strength_scale", strength}}},
+      {"muscle", toml::table{{"model", s.arm.muscle_model}, {"constants", constants}}},
+      {"controller", controller},
+      {"task", toml::table{{"start_deg", to_array(Eigen::VectorXd(s.start_deg))},
+                           {"target_deg", to_array(Eigen::VectorXd(s.target_deg))},
+                           {"duration_s", s.simulation.duration_s},
+                           {"initial_activation", s.initial.initial_activation},
+                           {"success_band_deg", s.success_band_deg}}},
+      {"integrator", toml::table{{"method", in.method},
+                                 {"rtol", in.relative_tolerance},
+                                 {"atol", in.absolute_tolerance},
+                                 {"max_steps", static_cast<int64_t>(in.max_steps_per_output)},
+                                 {"max_step_s", in.max_step_s},
+                                 {"max_order", static_cast<int64_t>(in.max_order)},
+                                 {"output_interval_s", s.simulation.output_interval_s}}},
+  };
+}
+
+}  // namespace fesarm

@@ -1,0 +1,34 @@
+#pragma once
+// The config schema of one planar reaching movement (`fesarm simulate`).
+// Documented in docs/config.md; every key has a default except the gains.
+#include <string>
+
+#include <Eigen/Core>
+#include <toml++/toml.h>
+
+#include "arm_models/jagodnik2010_arm.h"
+#include "engine/config_reader.h"
+#include "engine/simulate.h"
+
+namespace fesarm {
+
+struct ReachSetup {
+  Jagodnik2010ArmOptions arm;
+  std::string controller_type = "pd";   // "pd" or "pid"
+  Eigen::MatrixXd gains;                // 6 x 4 (phi1, phi2, phi1dot, phi2dot)
+  Eigen::MatrixXd integral_gains;       // 6 x 2 for "pid", else empty
+  Eigen::Vector2d start_deg, target_deg;
+  InitialCondition initial;             // filled from start_deg
+  SimulationSettings simulation;
+  double success_band_deg = 5.0;
+};
+
+// Reads and validates every key; throws ConfigError naming file, key, value.
+// Unknown keys are errors (call happens inside).
+ReachSetup read_reach_setup(const Config& config, const MuscleRegistry& registry);
+
+// The effective configuration (every default filled in) in the same schema:
+// `fesarm simulate` on this file repeats the movement.
+toml::table effective_config(const ReachSetup& setup, const MuscleRegistry& registry);
+
+}  // namespace fesarm

@@ -1,0 +1,23 @@
+find_package(Catch2 2 REQUIRED CONFIG)
+include(Catch)
+
+add_library(fesarm_test_main STATIC test_main.cpp)
+target_link_libraries(fesarm_test_main PUBLIC Catch2::Catch2)
+
+# fesarm_add_test(NAME src...): one Catch2 executable, each TEST_CASE a ctest test.
+function(fesarm_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE fesarm_test_main fesarm::studies)
+  target_compile_definitions(${name} PRIVATE
+    FESARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    FESARM_BINARY="$<TARGET_FILE:fesarm>")
+  add_dependencies(${name} fesarm)
+  catch_discover_tests(${name} PROPERTIES TIMEOUT 600)
+endfunction()
+
+# Areas owned by other work items add their own subdirectory.
+foreach(sub optimisation holzbaur2005 liao freeman jagodnik2010 reliability)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
+    add_subdirectory(${sub})
+  endif()
+endforeach()
