@@ -8,3 +8,10 @@ add_library(fesarm::studies ALIAS fesarm_studies)
 
 add_executable(fesarm fesarm_main.cpp)
 target_link_libraries(fesarm PRIVATE fesarm::studies CLI11::CLI11)
+
+# Further studies add their own subdirectory (library + executable).
+foreach(sub freeman_ilc liao)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
+    add_subdirectory(${sub})
+  endif()
+endforeach()
