@@ -66,7 +66,7 @@ ModelSpec make_jagodnik2010_arm(const Jagodnik2010ArmOptions& o, const MuscleReg
   spec.friction.assign(2, JointFriction{o.friction_Nm, o.friction_smoothing_radps});
 
   const auto& table = jagodnik2010_muscles();
-  for (std::size_t i = 0; i < table.size(); ++i) {
+  for (std::size_t i = 0; o.include_muscles && i < table.size(); ++i) {
     const Jagodnik2010Muscle& row = table[i];
     const double s = o.strength_scale[i];
     if (!(s >= 0.0) || !std::isfinite(s))

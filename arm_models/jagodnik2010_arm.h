@@ -41,6 +41,7 @@ struct Jagodnik2010ArmOptions {
   std::array<double, 6> strength_scale{1, 1, 1, 1, 1, 1};  // x Fmax, per Table-2 muscle
   std::string muscle_model = "mclean2003";
   NamedValues muscle_constants;            // overrides of the model's defaults
+  bool include_muscles = true;             // false: bare two-link arm (tests)
 };
 
 // Throws std::invalid_argument for out-of-range options.

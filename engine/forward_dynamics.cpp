@@ -41,8 +41,8 @@ void compute_muscle_paths(const Model& model, Data& data) {
 
 void compute_muscle_forces(const Model& model, const double* muscle_x, Data& data) {
   for (int i = 0; i < model.num_muscles(); ++i)
-    data.muscle_force_N[i] =
-        model.muscle(i).force_N(muscle_x + model.muscle_state_offset(i), data.muscle_length_m[i]);
+    data.muscle_force_N[i] = model.muscle(i).force_N(
+        muscle_x + model.muscle_state_offset(i), {data.muscle_length_m[i], data.muscle_speed_mps[i]});
 }
 
 void compute_generalized_forces(const Model& model, Data& data) {

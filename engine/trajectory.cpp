@@ -38,7 +38,8 @@ void TrajectoryRecorder::on_sample(double t, const ArmSystem& system, const doub
   for (int i = 0; i < model.nu(); ++i) row.push_back(d.u[i]);
   for (int i = 0; i < model.num_muscles(); ++i) {
     const MuscleOutputs o = model.muscle(i).outputs(
-        y + system.muscle_offset() + model.muscle_state_offset(i), d.muscle_length_m[i]);
+        y + system.muscle_offset() + model.muscle_state_offset(i),
+        {d.muscle_length_m[i], d.muscle_speed_mps[i]});
     row.push_back(d.excitation[i]);
     row.push_back(o.activation);
     row.push_back(o.normalised_fibre_length);

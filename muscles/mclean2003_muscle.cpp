@@ -91,13 +91,13 @@ void McLean2003Muscle::residual(const double* x, const double* xdot, double exci
          (c * hill::force_velocity(v, k_.fv) + k_.damping * v);
 }
 
-double McLean2003Muscle::force_N(const double* x, double length_m) const {
-  return params_.max_isometric_force_N * tendon_force_norm(x[1], length_m);
+double McLean2003Muscle::force_N(const double* x, const MusclePathState& path) const {
+  return params_.max_isometric_force_N * tendon_force_norm(x[1], path.length_m);
 }
 
 double McLean2003Muscle::force_length_derivative_N_per_m(const double* x,
-                                                         double length_m) const {
-  const double el = length_m - x[1] * params_.optimal_fibre_length_m -
+                                                         const MusclePathState& path) const {
+  const double el = path.length_m - x[1] * params_.optimal_fibre_length_m -
                     params_.tendon_slack_length_m;
   return params_.max_isometric_force_N * hill::tendon_stiffness_per_m(el, tendon_);
 }
@@ -146,8 +146,8 @@ void McLean2003Muscle::equilibrium_states(double activation, double length_m,
   x[1] = 0.5 * (lo + hi);
 }
 
-MuscleOutputs McLean2003Muscle::outputs(const double* x, double length_m) const {
-  return {x[0], x[1], force_N(x, length_m)};
+MuscleOutputs McLean2003Muscle::outputs(const double* x, const MusclePathState& path) const {
+  return {x[0], x[1], force_N(x, path)};
 }
 
 }  // namespace fesarm

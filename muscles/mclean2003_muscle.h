@@ -36,10 +36,10 @@ class McLean2003Muscle final : public MuscleModel {
                    double* xdot) const override;
   void residual(const double* x, const double* xdot, double excitation,
                 const MusclePathState& path, double* r) const override;
-  double force_N(const double* x, double length_m) const override;
-  double force_length_derivative_N_per_m(const double* x, double length_m) const override;
+  double force_N(const double* x, const MusclePathState& path) const override;
+  double force_length_derivative_N_per_m(const double* x, const MusclePathState& path) const override;
   void equilibrium_states(double activation, double length_m, double* x) const override;
-  MuscleOutputs outputs(const double* x, double length_m) const override;
+  MuscleOutputs outputs(const double* x, const MusclePathState& path) const override;
 
   // Normalised series-elastic force at fibre length lce (Lceopt units).
   double tendon_force_norm(double lce_norm, double length_m) const;

@@ -52,13 +52,14 @@ class MuscleModel {
   virtual void residual(const double* x, const double* xdot, double excitation,
                         const MusclePathState& path, double* r) const;
 
-  // Tendon force (N) transmitted to the skeleton.
-  virtual double force_N(const double* x, double length_m) const = 0;
+  // Force (N) transmitted to the skeleton (tendon force), given the states
+  // and the path's length and lengthening speed.
+  virtual double force_N(const double* x, const MusclePathState& path) const = 0;
 
   // dF/dLm (N/m) at fixed muscle states: the instantaneous series stiffness
   // seen by the skeleton (needed by stiffness analyses).
   virtual double force_length_derivative_N_per_m(const double* x,
-                                                 double length_m) const = 0;
+                                                 const MusclePathState& path) const = 0;
 
   // Muscle states in equilibrium (tendon force = fibre force, fibre at rest)
   // for a given activation at muscle-tendon length length_m. Throws
@@ -66,7 +67,7 @@ class MuscleModel {
   virtual void equilibrium_states(double activation, double length_m,
                                   double* x) const = 0;
 
-  virtual MuscleOutputs outputs(const double* x, double length_m) const = 0;
+  virtual MuscleOutputs outputs(const double* x, const MusclePathState& path) const = 0;
 };
 
 }  // namespace fesarm

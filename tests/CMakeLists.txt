@@ -21,3 +21,5 @@ foreach(sub optimisation holzbaur2005 liao freeman jagodnik2010 reliability)
     add_subdirectory(${sub})
   endif()
 endforeach()
+
+fesarm_add_test(test_muscles test_muscles.cpp test_new_muscle_model.cpp)
