@@ -6,6 +6,7 @@
 #include "engine/sundials_integrators.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <exception>
 #include <sstream>
 
@@ -51,19 +52,41 @@ struct Callback {
   OdeProblem* problem = nullptr;
   std::exception_ptr error;
   int n = 0;
-  int finish(int flag, const double* out) {
+  long non_finite = 0;             // right-hand sides that returned NaN/Inf
+  double first_non_finite_t = 0.0;
+  std::string last_solver_message;  // SUNDIALS' own text (not printed)
+  int finish(double t, int flag, const double* out) {
     if (flag != 0) return flag;
     for (int i = 0; i < n; ++i)
-      if (!std::isfinite(out[i])) return 1;  // recoverable: retry smaller step
+      if (!std::isfinite(out[i])) {
+        if (non_finite++ == 0) first_non_finite_t = t;
+        return 1;  // recoverable: retry with a smaller step
+      }
     return 0;
+  }
+  std::string details() const {
+    std::string d;
+    if (!last_solver_message.empty()) d += "; solver says: " + last_solver_message;
+    if (non_finite > 0)
+      d += "; the right-hand side returned non-finite values " + std::to_string(non_finite) +
+           " times, first at t = " + std::to_string(first_non_finite_t) + " s";
+    return d;
   }
 };
 
+// SUNDIALS error handler: keep the message for the exception instead of
+// printing it to stderr.
+void keep_message(int, const char*, const char*, char* msg, void* user) {
+  static_cast<Callback*>(user)->last_solver_message = msg ? msg : "";
+}
+
+// flag_name is malloc'ed by SUNDIALS' Get*ReturnFlagName; freed here.
 std::string sundials_message(const char* method, const char* what, int flag, double t,
-                             const char* flag_name) {
+                             char* flag_name) {
   std::ostringstream msg;
-  msg << method << " failed at t = " << t << " s: " << what << " (" << flag_name << ", flag "
-      << flag << ")";
+  msg << method << " failed at t = " << t << " s: " << what << " ("
+      << (flag_name ? flag_name : "?") << ", flag " << flag << ")";
+  std::free(flag_name);
   return msg.str();
 }
 
@@ -86,6 +109,7 @@ class CvodeIntegrator final : public Integrator {
     if (!mem_) throw std::runtime_error("CVodeCreate failed");
     check(CVodeInit(mem_, &CvodeIntegrator::f, t0, sun_.y), "CVodeInit");
     check(CVodeSetUserData(mem_, &cb_), "CVodeSetUserData");
+    check(CVodeSetErrHandlerFn(mem_, keep_message, &cb_), "CVodeSetErrHandlerFn");
     check(CVodeSStolerances(mem_, settings_.relative_tolerance, settings_.absolute_tolerance),
           "CVodeSStolerances");
     check(CVodeSetLinearSolver(mem_, sun_.LS, sun_.A), "CVodeSetLinearSolver");
@@ -101,7 +125,7 @@ class CvodeIntegrator final : public Integrator {
       if (cb_.error) std::rethrow_exception(cb_.error);
       if (flag < 0)
         throw IntegrationError(sundials_message("CVODE", "cannot advance", flag, t_,
-                                                CVodeGetReturnFlagName(flag)),
+                                                CVodeGetReturnFlagName(flag)) + cb_.details(),
                                t_);
     }
     const double* y = N_VGetArrayPointer(sun_.y);
@@ -127,7 +151,7 @@ class CvodeIntegrator final : public Integrator {
     auto* cb = static_cast<Callback*>(user);
     try {
       double* out = N_VGetArrayPointer(ydot);
-      return cb->finish(cb->problem->rhs(t, N_VGetArrayPointer(y), out), out);
+      return cb->finish(t, cb->problem->rhs(t, N_VGetArrayPointer(y), out), out);
     } catch (...) {
       if (!cb->error) cb->error = std::current_exception();
       return -1;
@@ -168,6 +192,7 @@ class IdaIntegrator final : public Integrator {
     if (!mem_) throw std::runtime_error("IDACreate failed");
     check(IDAInit(mem_, &IdaIntegrator::res, t0, sun_.y, sun_.yp), "IDAInit");
     check(IDASetUserData(mem_, &cb_), "IDASetUserData");
+    check(IDASetErrHandlerFn(mem_, keep_message, &cb_), "IDASetErrHandlerFn");
     check(IDASStolerances(mem_, settings_.relative_tolerance, settings_.absolute_tolerance),
           "IDASStolerances");
     check(IDASetLinearSolver(mem_, sun_.LS, sun_.A), "IDASetLinearSolver");
@@ -183,7 +208,7 @@ class IdaIntegrator final : public Integrator {
       if (cb_.error) std::rethrow_exception(cb_.error);
       if (flag < 0)
         throw IntegrationError(sundials_message("IDA", "cannot advance", flag, t_,
-                                                IDAGetReturnFlagName(flag)),
+                                                IDAGetReturnFlagName(flag)) + cb_.details(),
                                t_);
     }
     const double* y = N_VGetArrayPointer(sun_.y);
@@ -210,7 +235,7 @@ class IdaIntegrator final : public Integrator {
     try {
       double* out = N_VGetArrayPointer(r);
       return cb->finish(
-          cb->problem->residual(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp), out), out);
+          t, cb->problem->residual(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp), out), out);
     } catch (...) {
       if (!cb->error) cb->error = std::current_exception();
       return -1;
