@@ -12,6 +12,7 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 option(FESARM_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(FESARM_BUILD_BENCH "Build the benchmarks" ON)
+set(FESARM_SKIP_SUBDIRS "" CACHE STRING "optional model/study/test subdirectories to leave out (;-list)")
 
 include(cmake/Dependencies.cmake)
 

@@ -1,6 +1,9 @@
 # Benchmarks (build with -DCMAKE_BUILD_TYPE=Release; see bench/RESULTS.md).
+add_executable(bench_planar bench_planar.cpp)
+target_link_libraries(bench_planar PRIVATE fesarm::arm_models fesarm::engine)
+
 foreach(sub holzbaur2005)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt AND NOT sub IN_LIST FESARM_SKIP_SUBDIRS)
     add_subdirectory(${sub})
   endif()
 endforeach()

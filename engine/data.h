@@ -21,6 +21,8 @@ struct Data {
   Eigen::VectorXd tau_Nm;           // total applied generalized force
   Eigen::VectorXd qdot, udot;
   S::Vector mobility_forces;        // scratch handed to Simbody
+  S::Vector udot_scratch;
+  S::Vector_<S::SpatialVec> body_forces, body_accelerations;  // scratch
 };
 
 Data make_data(const Model& model);

@@ -21,6 +21,10 @@ Data make_data(const Model& model) {
   d.udot = Eigen::VectorXd::Zero(nu);
   d.mobility_forces.resize(nu);
   d.mobility_forces = 0.0;
+  d.udot_scratch.resize(nu);
+  const int nb = model.matter().getNumBodies();
+  d.body_forces.resize(nb);
+  d.body_accelerations.resize(nb);
   return d;
 }
 
@@ -64,13 +68,27 @@ void compute_accelerations(const Model& model, Data& data) {
   for (int i = 0; i < model.nq(); ++i) q[i] = data.q[i];
   S::Vector& u = s.updU();
   for (int i = 0; i < model.nu(); ++i) u[i] = data.u[i];
-  for (int i = 0; i < model.nu(); ++i) data.mobility_forces[i] = data.tau_Nm[i];
-  model.applied_forces().setAllMobilityForces(s, data.mobility_forces);
-  model.system().realize(s, S::Stage::Acceleration);
+  if (model.matter().getNumConstraints() == 0) {
+    // Tree without constraints: the O(n) articulated-body operator on the
+    // applied forces (the force subsystem's, e.g. gravity, plus tau) avoids
+    // the Acceleration stage and the discrete-variable invalidation.
+    // tests/test_planar_arm.cpp checks it against the closed-form equations.
+    model.system().realize(s, S::Stage::Dynamics);
+    const S::Vector& f_sys = model.system().getMobilityForces(s, S::Stage::Dynamics);
+    for (int i = 0; i < model.nu(); ++i) data.mobility_forces[i] = f_sys[i] + data.tau_Nm[i];
+    data.body_forces = model.system().getRigidBodyForces(s, S::Stage::Dynamics);
+    model.matter().calcAccelerationIgnoringConstraints(s, data.mobility_forces, data.body_forces,
+                                                       data.udot_scratch, data.body_accelerations);
+    for (int i = 0; i < model.nu(); ++i) data.udot[i] = data.udot_scratch[i];
+  } else {
+    for (int i = 0; i < model.nu(); ++i) data.mobility_forces[i] = data.tau_Nm[i];
+    model.applied_forces().setAllMobilityForces(s, data.mobility_forces);
+    model.system().realize(s, S::Stage::Acceleration);
+    const S::Vector& udot = s.getUDot();
+    for (int i = 0; i < model.nu(); ++i) data.udot[i] = udot[i];
+  }
   const S::Vector& qdot = s.getQDot();
   for (int i = 0; i < model.nq(); ++i) data.qdot[i] = qdot[i];
-  const S::Vector& udot = s.getUDot();
-  for (int i = 0; i < model.nu(); ++i) data.udot[i] = udot[i];
 }
 
 void compute_muscle_derivatives(const Model& model, const double* x, const Data& data,

@@ -1,6 +1,9 @@
 add_library(fesarm_studies STATIC
   jagodnik2010/reaching_metrics.cpp
   jagodnik2010/reach_config.cpp
+  jagodnik2010/controller_structure.cpp
+  jagodnik2010/reaching_tasks.cpp
+  jagodnik2010/trial_evaluation.cpp
   simulate_command.cpp)
 target_include_directories(fesarm_studies PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fesarm_studies PUBLIC fesarm::optimisation fesarm::arm_models fesarm::engine)
@@ -11,7 +14,7 @@ target_link_libraries(fesarm PRIVATE fesarm::studies CLI11::CLI11)
 
 # Further studies add their own subdirectory (library + executable).
 foreach(sub freeman_ilc liao)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt AND NOT sub IN_LIST FESARM_SKIP_SUBDIRS)
     add_subdirectory(${sub})
   endif()
 endforeach()

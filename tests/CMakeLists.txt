@@ -17,7 +17,7 @@ endfunction()
 
 # Areas owned by other work items add their own subdirectory.
 foreach(sub optimisation holzbaur2005 liao freeman jagodnik2010 reliability)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt AND NOT sub IN_LIST FESARM_SKIP_SUBDIRS)
     add_subdirectory(${sub})
   endif()
 endforeach()

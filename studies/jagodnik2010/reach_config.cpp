@@ -19,14 +19,13 @@ toml::array to_array(const Eigen::MatrixXd& m) {
 }
 }  // namespace
 
-ReachSetup read_reach_setup(const Config& c, const MuscleRegistry& registry) {
-  ReachSetup s;
+Jagodnik2010ArmOptions read_arm_options(const Config& c, const MuscleRegistry& registry) {
+  Jagodnik2010ArmOptions arm;
   const auto& muscles = jagodnik2010_muscles();
-
   c.string("arm.model", "jagodnik2010", {"jagodnik2010"});
-  s.arm.mass_scale = c.number("arm.mass_scale", 1.0, 0.0, 100.0, true);
-  s.arm.friction_Nm = c.number("arm.friction_Nm", 0.0, 0.0, 100.0);
-  s.arm.friction_smoothing_radps = c.number("arm.friction_smoothing_radps", 1e-4, 0.0, 10.0, true);
+  arm.mass_scale = c.number("arm.mass_scale", 1.0, 0.0, 100.0, true);
+  arm.friction_Nm = c.number("arm.friction_Nm", 0.0, 0.0, 100.0);
+  arm.friction_smoothing_radps = c.number("arm.friction_smoothing_radps", 1e-4, 0.0, 10.0, true);
   for (const std::string& name : c.keys_of("arm.strength_scale")) {
     std::size_t idx = muscles.size();
     for (std::size_t i = 0; i < muscles.size(); ++i)
@@ -36,11 +35,11 @@ ReachSetup read_reach_setup(const Config& c, const MuscleRegistry& registry) {
       for (const auto& m : muscles) known += std::string(known.empty() ? "" : ", ") + m.name;
       c.fail("arm.strength_scale." + name, "unknown muscle (known: " + known + ")");
     }
-    s.arm.strength_scale[idx] = c.number("arm.strength_scale." + name, 1.0, 0.0, 10.0);
+    arm.strength_scale[idx] = c.number("arm.strength_scale." + name, 1.0, 0.0, 10.0);
   }
 
-  s.arm.muscle_model = c.string("muscle.model", "mclean2003", registry.names());
-  const MuscleTypeInfo& info = registry.get(s.arm.muscle_model);
+  arm.muscle_model = c.string("muscle.model", "mclean2003", registry.names());
+  const MuscleTypeInfo& info = registry.get(arm.muscle_model);
   for (const std::string& key : c.keys_of("muscle.constants")) {
     const ConstantSpec* spec = nullptr;
     for (const ConstantSpec& cs : info.constants)
@@ -51,9 +50,26 @@ ReachSetup read_reach_setup(const Config& c, const MuscleRegistry& registry) {
       c.fail("muscle.constants." + key,
              "unknown constant of muscle model '" + info.name + "' (known: " + known + ")");
     }
-    s.arm.muscle_constants[key] =
+    arm.muscle_constants[key] =
         c.number("muscle.constants." + key, spec->default_value, spec->min_value, spec->max_value);
   }
+  return arm;
+}
+
+void read_integrator_settings(const Config& c, SimulationSettings& simulation) {
+  IntegratorSettings& in = simulation.integrator;
+  in.method = c.string("integrator.method", "cvode", {"cvode", "ida"});
+  in.relative_tolerance = c.number("integrator.rtol", 1e-6, 0.0, 0.1, true);
+  in.absolute_tolerance = c.number("integrator.atol", 1e-8, 0.0, 1.0, true);
+  in.max_steps_per_output = c.integer("integrator.max_steps", 20000, 1, 100000000);
+  in.max_step_s = c.number("integrator.max_step_s", 0.0, 0.0, 10.0);
+  in.max_order = static_cast<int>(c.integer("integrator.max_order", 5, 1, 5));
+  simulation.output_interval_s = c.number("integrator.output_interval_s", 0.001, 0.0, 1.0, true);
+}
+
+ReachSetup read_reach_setup(const Config& c, const MuscleRegistry& registry) {
+  ReachSetup s;
+  s.arm = read_arm_options(c, registry);
 
   s.controller_type = c.string("controller.type", "pd", {"pd", "pid"});
   const auto g = c.matrix("controller.gains", 6, 4, -1e3, 1e3);
@@ -78,14 +94,7 @@ ReachSetup read_reach_setup(const Config& c, const MuscleRegistry& registry) {
   s.initial.q_rad = s.start_deg * kRadPerDeg;
   s.initial.u_radps = Eigen::VectorXd::Zero(2);
 
-  IntegratorSettings& in = s.simulation.integrator;
-  in.method = c.string("integrator.method", "cvode", {"cvode", "ida"});
-  in.relative_tolerance = c.number("integrator.rtol", 1e-6, 0.0, 0.1, true);
-  in.absolute_tolerance = c.number("integrator.atol", 1e-8, 0.0, 1.0, true);
-  in.max_steps_per_output = c.integer("integrator.max_steps", 20000, 1, 100000000);
-  in.max_step_s = c.number("integrator.max_step_s", 0.0, 0.0, 10.0);
-  in.max_order = static_cast<int>(c.integer("integrator.max_order", 5, 1, 5));
-  s.simulation.output_interval_s = c.number("integrator.output_interval_s", 0.001, 0.0, 1.0, true);
+  read_integrator_settings(c, s.simulation);
   if (s.simulation.output_interval_s > s.simulation.duration_s)
     c.fail("integrator.output_interval_s", "must not exceed task.duration_s");
 
@@ -93,36 +102,48 @@ ReachSetup read_reach_setup(const Config& c, const MuscleRegistry& registry) {
   return s;
 }
 
-toml::table effective_config(const ReachSetup& s, const MuscleRegistry& registry) {
+toml::table arm_table(const Jagodnik2010ArmOptions& arm) {
   const auto& muscles = jagodnik2010_muscles();
   toml::table strength;
-  for (std::size_t i = 0; i < muscles.size(); ++i) strength.insert(muscles[i].name, s.arm.strength_scale[i]);
+  for (std::size_t i = 0; i < muscles.size(); ++i) strength.insert(muscles[i].name, arm.strength_scale[i]);
+  return toml::table{{"model", "jagodnik2010"},
+                     {"mass_scale", arm.mass_scale},
+                     {"friction_Nm", arm.friction_Nm},
+                     {"friction_smoothing_radps", arm.friction_smoothing_radps},
+                     {"strength_scale", strength}};
+}
+
+toml::table muscle_table(const Jagodnik2010ArmOptions& arm, const MuscleRegistry& registry) {
   toml::table constants;
-  for (const auto& [k, v] : registry.resolve_constants(s.arm.muscle_model, s.arm.muscle_constants))
+  for (const auto& [k, v] : registry.resolve_constants(arm.muscle_model, arm.muscle_constants))
     constants.insert(k, v);
+  return toml::table{{"model", arm.muscle_model}, {"constants", constants}};
+}
+
+toml::table integrator_table(const SimulationSettings& simulation) {
+  const IntegratorSettings& in = simulation.integrator;
+  return toml::table{{"method", in.method},
+                     {"rtol", in.relative_tolerance},
+                     {"atol", in.absolute_tolerance},
+                     {"max_steps", static_cast<int64_t>(in.max_steps_per_output)},
+                     {"max_step_s", in.max_step_s},
+                     {"max_order", static_cast<int64_t>(in.max_order)},
+                     {"output_interval_s", simulation.output_interval_s}};
+}
+
+toml::table effective_config(const ReachSetup& s, const MuscleRegistry& registry) {
   toml::table controller{{"type", s.controller_type}, {"gains", to_array(s.gains)}};
   if (s.controller_type == "pid") controller.insert("integral_gains", to_array(s.integral_gains));
-  const IntegratorSettings& in = s.simulation.integrator;
   return toml::table{
-      {"arm", toml::table{{"model", "jagodnik2010"},
-                          {"mass_scale", s.arm.mass_scale},
-                          {"friction_Nm", s.arm.friction_Nm},
-                          {"friction_smoothing_radps", s.arm.friction_smoothing_radps},
-                          {"strength_scale", strength}}},
-      {"muscle", toml::table{{"model", s.arm.muscle_model}, {"constants", constants}}},
+      {"arm", arm_table(s.arm)},
+      {"muscle", muscle_table(s.arm, registry)},
       {"controller", controller},
       {"task", toml::table{{"start_deg", to_array(Eigen::VectorXd(s.start_deg))},
                            {"target_deg", to_array(Eigen::VectorXd(s.target_deg))},
                            {"duration_s", s.simulation.duration_s},
                            {"initial_activation", s.initial.initial_activation},
                            {"success_band_deg", s.success_band_deg}}},
-      {"integrator", toml::table{{"method", in.method},
-                                 {"rtol", in.relative_tolerance},
-                                 {"atol", in.absolute_tolerance},
-                                 {"max_steps", static_cast<int64_t>(in.max_steps_per_output)},
-                                 {"max_step_s", in.max_step_s},
-                                 {"max_order", static_cast<int64_t>(in.max_order)},
-                                 {"output_interval_s", s.simulation.output_interval_s}}},
+      {"integrator", integrator_table(s.simulation)},
   };
 }
 

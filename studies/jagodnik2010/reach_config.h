@@ -23,6 +23,14 @@ struct ReachSetup {
   double success_band_deg = 5.0;
 };
 
+// Sections shared with the Jagodnik 2010 study config: [arm], [muscle],
+// [integrator] (see docs/config.md). Throw ConfigError.
+Jagodnik2010ArmOptions read_arm_options(const Config& config, const MuscleRegistry& registry);
+void read_integrator_settings(const Config& config, SimulationSettings& simulation);
+toml::table arm_table(const Jagodnik2010ArmOptions& arm);
+toml::table muscle_table(const Jagodnik2010ArmOptions& arm, const MuscleRegistry& registry);
+toml::table integrator_table(const SimulationSettings& simulation);
+
 // Reads and validates every key; throws ConfigError naming file, key, value.
 // Unknown keys are errors (call happens inside).
 ReachSetup read_reach_setup(const Config& config, const MuscleRegistry& registry);

@@ -1,0 +1,105 @@
+#include "studies/jagodnik2010/trial_evaluation.h"
+
+#include <cmath>
+#include <limits>
+
+#include "engine/pd_controller.h"
+#include "optimisation/parallel.h"
+
+namespace fesarm {
+
+namespace {
+constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
+
+class Tee final : public SampleObserver {
+ public:
+  Tee(SampleObserver& a, SampleObserver* b) : a_(a), b_(b) {}
+  void on_sample(double t, const ArmSystem& s, const double* y) override {
+    a_.on_sample(t, s, y);
+    if (b_) b_->on_sample(t, s, y);
+  }
+
+ private:
+  SampleObserver& a_;
+  SampleObserver* b_;
+};
+}  // namespace
+
+TrialOutcome run_trial(const MuscleRegistry& registry, const Jagodnik2010ArmOptions& arm,
+                       const Eigen::MatrixXd& gains, const ReachingTask& task,
+                       const TrialSettings& settings, SampleObserver* extra) {
+  auto model = build_model(make_jagodnik2010_arm(arm, registry));
+  const Eigen::VectorXd target = task.target_deg * kRadPerDeg;
+  PDController pd(gains, target);
+  InitialCondition ic;
+  ic.q_rad = task.start_deg * kRadPerDeg;
+  ic.initial_activation = settings.initial_activation;
+  ReachingMetricsObserver metrics(target, settings.success_band_deg);
+  Tee tee(metrics, extra);
+  TrialOutcome out;
+  try {
+    simulate(*model, pd, ic, settings.simulation, &tee);
+  } catch (const IntegrationError& e) {
+    out.integrated = false;
+    out.error = e.what();
+  }
+  out.metrics = metrics.metrics();
+  if (!out.integrated) out.metrics.failed = true;
+  return out;
+}
+
+std::vector<TrialOutcome> run_trials(const MuscleRegistry& registry,
+                                     const std::vector<Jagodnik2010ArmOptions>& arms,
+                                     const Eigen::MatrixXd& gains,
+                                     const std::vector<ReachingTask>& tasks,
+                                     const TrialSettings& settings, int threads) {
+  if (arms.size() != 1 && arms.size() != tasks.size())
+    throw std::invalid_argument("run_trials: need one arm or one per task");
+  std::vector<TrialOutcome> out(tasks.size());
+  parallel_for(tasks.size(), threads, [&](std::size_t i) {
+    out[i] = run_trial(registry, arms.size() == 1 ? arms[0] : arms[i], gains, tasks[i], settings);
+  });
+  return out;
+}
+
+PooledCost pooled_cost(const std::vector<TrialOutcome>& trials, double w) {
+  std::vector<ReachingMetrics> m;
+  for (const TrialOutcome& t : trials) {
+    if (!t.integrated) {
+      const double inf = std::numeric_limits<double>::infinity();
+      return {inf, inf, inf};
+    }
+    m.push_back(t.metrics);
+  }
+  return pool(m.data(), m.size(), w);
+}
+
+TestSummary summarise(const std::vector<TrialOutcome>& trials) {
+  TestSummary s;
+  int successful = 0, integrated = 0;
+  for (const TrialOutcome& t : trials) {
+    ++s.trials;
+    if (!t.integrated) {
+      ++s.integration_failures;
+      ++s.failed;
+      continue;
+    }
+    ++integrated;
+    s.mean_error_deg += t.metrics.error_deg();
+    s.mean_effort_N += t.metrics.effort_N();
+    if (t.metrics.failed) {
+      ++s.failed;
+    } else {
+      ++successful;
+      s.mean_ss_error_deg += t.metrics.steady_state_error_deg();
+    }
+  }
+  if (integrated) {
+    s.mean_error_deg /= integrated;
+    s.mean_effort_N /= integrated;
+  }
+  s.mean_ss_error_deg = successful ? s.mean_ss_error_deg / successful : std::nan("");
+  return s;
+}
+
+}  // namespace fesarm
