@@ -1,6 +1,15 @@
-# Optimisers (simulated annealing, CMA-ES, Ipopt wrappers). Filled by the
-# optimisation issue; an interface library until then.
-add_library(fesarm_optimisation INTERFACE)
-target_include_directories(fesarm_optimisation INTERFACE ${PROJECT_SOURCE_DIR})
-target_link_libraries(fesarm_optimisation INTERFACE fesarm::engine)
+# Optimisers: Goffe/Corana simulated annealing, CMA-ES, a deterministic
+# parallel-for, progress reports and exact text checkpoints
+# (docs/optimisation.md).
+add_library(fesarm_optimisation STATIC
+  problem.cpp
+  parallel.cpp
+  random.cpp
+  progress.cpp
+  checkpoint.cpp
+  simulated_annealing.cpp
+  cmaes.cpp
+  test_functions.cpp)
+target_include_directories(fesarm_optimisation PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(fesarm_optimisation PUBLIC fesarm::engine)
 add_library(fesarm::optimisation ALIAS fesarm_optimisation)

@@ -1,0 +1,386 @@
+#include "optimisation/simulated_annealing.h"
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include "engine/atomic_file.h"
+#include "optimisation/random.h"
+
+namespace fesarm {
+
+namespace {
+
+constexpr const char* kAlgorithm = "simulated_annealing";
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// The complete state of a run between two evaluations. Everything the
+// continuation depends on is here, and all of it goes into the checkpoint.
+struct SaState {
+  Rng rng;
+  bool initialised = false;        // f(x0) evaluated
+  bool finished = false;           // a stop rule of the algorithm fired
+  StopReason finish_reason = StopReason::min_temperature;
+  double t = 0.0;                  // temperature in use
+  long temperatures_done = 0;
+  int m = 0, j = 0, h = 0;         // position of the next trial: NT loop, NS loop, coordinate
+  Eigen::VectorXd x, xopt, vm;
+  double f = 0.0, fopt = 0.0;
+  std::vector<double> fstar;       // final f of the last NEPS temperatures (Goffe FSTAR)
+  std::vector<long long> nacp;     // accepted trials per coordinate since the last VM update
+  long evaluations = 0, accepted = 0, out_of_bounds = 0, nonfinite = 0;
+};
+
+Fingerprint make_fingerprint(const Bounds& b, const Eigen::VectorXd& x0, const Eigen::VectorXd& vm0,
+                             const SimulatedAnnealingSettings& s) {
+  return {
+      {"problem_name", s.problem_name},
+      {"dimension", std::to_string(b.dimension())},
+      {"lower", format_vector(b.lower)},
+      {"upper", format_vector(b.upper)},
+      {"x0", format_vector(x0)},
+      {"seed", std::to_string(s.seed)},
+      {"ns", std::to_string(s.ns)},
+      {"nt", std::to_string(s.nt)},
+      {"rt", format_double(s.rt)},
+      {"initial_temperature", format_double(s.initial_temperature)},
+      {"step_adjust_c", format_double(s.step_adjust_c)},
+      {"initial_step", format_vector(vm0)},
+      {"stop_rule", to_string(s.stop_rule)},
+      {"min_temperature", format_double(s.min_temperature)},
+      {"eps", format_double(s.eps)},
+      {"neps", std::to_string(s.neps)},
+  };
+}
+
+std::string checkpoint_text(const SaState& st, const Fingerprint& fp) {
+  CheckpointWriter w(kAlgorithm);
+  w.add_fingerprint(fp);
+  w.add("state.status", std::string(st.finished ? "finished" : "running"));
+  w.add("state.finish_reason", to_string(st.finish_reason));
+  w.add("state.initialised", static_cast<long long>(st.initialised));
+  w.add("state.temperature", st.t);
+  w.add("state.temperatures_done", static_cast<long long>(st.temperatures_done));
+  w.add("state.position", std::vector<long long>{st.m, st.j, st.h});
+  w.add("state.x", st.x);
+  w.add("state.f", st.f);
+  w.add("state.xopt", st.xopt);
+  w.add("state.fopt", st.fopt);
+  w.add("state.vm", st.vm);
+  w.add("state.fstar", Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(
+                           st.fstar.data(), static_cast<Eigen::Index>(st.fstar.size()))));
+  w.add("state.nacp", st.nacp);
+  w.add("state.evaluations", static_cast<long long>(st.evaluations));
+  w.add("state.accepted", static_cast<long long>(st.accepted));
+  w.add("state.out_of_bounds", static_cast<long long>(st.out_of_bounds));
+  w.add("state.nonfinite", static_cast<long long>(st.nonfinite));
+  w.add("state.rng", rng_to_text(st.rng));
+  return w.text();
+}
+
+SaState read_checkpoint(const CheckpointReader& r, int n, int neps) {
+  SaState st;
+  const std::string& status = r.get_string("state.status");
+  if (status != "finished" && status != "running")
+    throw CheckpointError("checkpoint '" + r.path() + "': field 'state.status' is '" + status +
+                          "', expected 'running' or 'finished'");
+  st.finished = status == "finished";
+  try {
+    st.finish_reason = stop_reason_from_string(r.get_string("state.finish_reason"));
+  } catch (const std::invalid_argument& e) {
+    throw CheckpointError("checkpoint '" + r.path() + "': field 'state.finish_reason': " + e.what());
+  }
+  st.initialised = r.get_int("state.initialised") != 0;
+  st.t = r.get_double("state.temperature");
+  st.temperatures_done = static_cast<long>(r.get_int("state.temperatures_done"));
+  const auto pos = r.get_ints("state.position", 3);
+  st.m = static_cast<int>(pos[0]);
+  st.j = static_cast<int>(pos[1]);
+  st.h = static_cast<int>(pos[2]);
+  if (pos[2] < 0 || pos[2] >= n || pos[0] < 0 || pos[1] < 0)
+    throw CheckpointError("checkpoint '" + r.path() + "': field 'state.position' is out of range");
+  st.x = r.get_vector("state.x", n);
+  st.f = r.get_double("state.f");
+  st.xopt = r.get_vector("state.xopt", n);
+  st.fopt = r.get_double("state.fopt");
+  st.vm = r.get_vector("state.vm", n);
+  const Eigen::VectorXd fstar = r.get_vector("state.fstar", neps);
+  st.fstar.assign(fstar.data(), fstar.data() + fstar.size());
+  st.nacp = r.get_ints("state.nacp", static_cast<std::size_t>(n));
+  st.evaluations = static_cast<long>(r.get_int("state.evaluations"));
+  st.accepted = static_cast<long>(r.get_int("state.accepted"));
+  st.out_of_bounds = static_cast<long>(r.get_int("state.out_of_bounds"));
+  st.nonfinite = static_cast<long>(r.get_int("state.nonfinite"));
+  try {
+    st.rng = rng_from_text(r.get_string("state.rng"));
+  } catch (const std::invalid_argument& e) {
+    throw CheckpointError("checkpoint '" + r.path() + "': field 'state.rng' is malformed: " +
+                          e.what());
+  }
+  return st;
+}
+
+double evaluate(const Objective& fn, const Eigen::VectorXd& x, SaState& st) {
+  double v = fn(x);
+  ++st.evaluations;
+  if (!std::isfinite(v)) {
+    ++st.nonfinite;
+    v = std::numeric_limits<double>::infinity();
+  }
+  return v;
+}
+
+// End of one temperature: Goffe's stop test, T <- RT T, restart from the best.
+void end_temperature(SaState& st, const SimulatedAnnealingSettings& s) {
+  const int neps = s.neps;
+  st.fstar[0] = st.f;
+  // Goffe (SIMANN, minimisation): quit if f - fopt <= EPS and |f - fstar_i| <= EPS
+  // for all i. Written so that NaN differences (inf - inf) never quit.
+  bool quit = st.f - st.fopt <= s.eps;
+  for (int i = 0; i < neps; ++i)
+    if (!(std::fabs(st.f - st.fstar[i]) <= s.eps)) quit = false;
+  ++st.temperatures_done;
+  if (quit && s.stop_rule != SaStopRule::min_temperature) {
+    st.finished = true;
+    st.finish_reason = StopReason::goffe_eps;
+    st.x = st.xopt;
+    st.f = st.fopt;
+    return;
+  }
+  st.t = s.rt * st.t;
+  for (int i = neps - 1; i >= 1; --i) st.fstar[i] = st.fstar[i - 1];
+  st.f = st.fopt;
+  st.x = st.xopt;
+  if (s.stop_rule != SaStopRule::goffe_eps && st.t < s.min_temperature) {
+    st.finished = true;
+    st.finish_reason = StopReason::min_temperature;
+  }
+}
+
+// One evaluation and the bookkeeping after it. Returns true if it completed a
+// temperature.
+bool step(const Objective& fn, const Bounds& b, const SimulatedAnnealingSettings& s, SaState& st) {
+  const int n = b.dimension();
+  if (!st.initialised) {
+    st.f = evaluate(fn, st.x, st);
+    st.fopt = st.f;
+    st.xopt = st.x;
+    st.fstar[0] = st.f;
+    st.initialised = true;
+    return false;
+  }
+  const int h = st.h;
+  Eigen::VectorXd xp = st.x;
+  xp[h] = st.x[h] + uniform_pm1(st.rng) * st.vm[h];
+  if (xp[h] < b.lower[h] || xp[h] > b.upper[h]) {
+    xp[h] = b.lower[h] + (b.upper[h] - b.lower[h]) * uniform01(st.rng);
+    ++st.out_of_bounds;
+  }
+  const double fp = evaluate(fn, xp, st);
+  bool accept;
+  if (std::isfinite(fp) && fp <= st.f) {
+    accept = true;
+  } else {
+    // Metropolis criterion for an uphill move, exp(-(f' - f)/T).
+    const double pp = uniform01(st.rng);
+    const double p = std::isfinite(fp) ? std::exp(-(fp - st.f) / st.t) : 0.0;
+    accept = pp < p;
+  }
+  if (accept) {
+    st.x = xp;
+    st.f = fp;
+    ++st.accepted;
+    ++st.nacp[static_cast<std::size_t>(h)];
+    if (fp < st.fopt) {
+      st.xopt = xp;
+      st.fopt = fp;
+    }
+  }
+  // Advance the loop position (h over coordinates, j over NS, m over NT).
+  if (++st.h < n) return false;
+  st.h = 0;
+  if (++st.j < s.ns) return false;
+  st.j = 0;
+  // Step-length adjustment (Corana et al. 1987 eq. 2; Goffe's VM <= UB - LB).
+  for (int i = 0; i < n; ++i) {
+    const double ratio = static_cast<double>(st.nacp[static_cast<std::size_t>(i)]) / s.ns;
+    if (ratio > 0.6)
+      st.vm[i] = st.vm[i] * (1.0 + s.step_adjust_c * (ratio - 0.6) / 0.4);
+    else if (ratio < 0.4)
+      st.vm[i] = st.vm[i] / (1.0 + s.step_adjust_c * ((0.4 - ratio) / 0.4));
+    if (st.vm[i] > b.upper[i] - b.lower[i]) st.vm[i] = b.upper[i] - b.lower[i];
+    st.nacp[static_cast<std::size_t>(i)] = 0;
+  }
+  if (++st.m < s.nt) return false;
+  st.m = 0;
+  end_temperature(st, s);
+  return true;
+}
+
+SimulatedAnnealingResult make_result(const SaState& st, StopReason reason, bool resumed,
+                                     long session_evaluations, double wall_s) {
+  SimulatedAnnealingResult r;
+  r.x = st.xopt;
+  r.f = st.initialised ? st.fopt : std::numeric_limits<double>::infinity();
+  r.evaluations = st.evaluations;
+  r.session_evaluations = session_evaluations;
+  r.nonfinite_evaluations = st.nonfinite;
+  r.steps = st.temperatures_done;
+  r.stop_reason = reason;
+  r.resumed = resumed;
+  r.session_wall_time_s = wall_s;
+  r.step_lengths = st.vm;
+  r.temperature = st.t;
+  r.accepted = st.accepted;
+  r.out_of_bounds = st.out_of_bounds;
+  return r;
+}
+
+bool file_exists(const std::string& path) { return std::ifstream(path).good(); }
+
+}  // namespace
+
+std::string to_string(SaStopRule rule) {
+  switch (rule) {
+    case SaStopRule::min_temperature: return "min_temperature";
+    case SaStopRule::goffe_eps: return "goffe_eps";
+    case SaStopRule::either: return "either";
+  }
+  return "?";
+}
+
+long sa_temperature_count(double t0, double rt, double t_min) {
+  long count = 1;
+  double t = t0;
+  while (true) {
+    t = rt * t;
+    if (t < t_min) return count;
+    ++count;
+  }
+}
+
+void validate(const SimulatedAnnealingSettings& s, int n) {
+  auto bad = [](const std::string& what) { throw std::invalid_argument("simulated annealing: " + what); };
+  if (s.ns < 1) bad("ns must be >= 1");
+  if (s.nt < 1) bad("nt must be >= 1");
+  if (!(s.rt > 0.0 && s.rt < 1.0)) bad("rt must be in (0, 1)");
+  if (!(s.initial_temperature > 0.0) || !std::isfinite(s.initial_temperature))
+    bad("initial_temperature must be positive and finite (Goffe IER = 3)");
+  if (!(s.step_adjust_c > 0.0) || !std::isfinite(s.step_adjust_c)) bad("step_adjust_c must be > 0");
+  if (s.initial_step.size() != 0) {
+    if (s.initial_step.size() != n)
+      bad("initial_step has " + std::to_string(s.initial_step.size()) + " entries, the problem " +
+          std::to_string(n));
+    for (Eigen::Index i = 0; i < n; ++i)
+      if (!(s.initial_step[i] > 0.0) || !std::isfinite(s.initial_step[i]))
+        bad("initial_step[" + std::to_string(i) + "] must be positive");
+  }
+  if (s.stop_rule != SaStopRule::goffe_eps && !(s.min_temperature > 0.0))
+    bad("min_temperature must be > 0");
+  if (!(s.eps >= 0.0)) bad("eps must be >= 0");
+  if (s.neps < 1) bad("neps must be >= 1");
+  if (s.max_evaluations < 0) bad("max_evaluations must be >= 0 (0 = no limit)");
+  if (s.problem_name.find_first_of("\n\r") != std::string::npos) bad("problem_name must be one line");
+  validate(s.checkpoint);
+}
+
+SimulatedAnnealingResult simulated_annealing(const Objective& fn, const Bounds& bounds,
+                                             const Eigen::VectorXd& x0,
+                                             const SimulatedAnnealingSettings& s) {
+  validate_point_in(bounds, x0, "simulated annealing: x0");
+  const int n = bounds.dimension();
+  validate(s, n);
+  if (!fn) throw std::invalid_argument("simulated annealing: empty objective");
+
+  Eigen::VectorXd vm0 = s.initial_step.size() ? s.initial_step : bounds.width();
+  vm0 = vm0.cwiseMin(bounds.width());
+  const Fingerprint fingerprint = make_fingerprint(bounds, x0, vm0, s);
+  const std::string& path = s.checkpoint.path;
+
+  SaState st;
+  bool resumed = false;
+  if (!path.empty() && s.checkpoint.resume && file_exists(path)) {
+    const CheckpointReader reader = CheckpointReader::from_file(path, kAlgorithm);
+    reader.require_fingerprint(fingerprint);
+    st = read_checkpoint(reader, n, s.neps);
+    resumed = true;
+  } else {
+    st.rng.seed(s.seed);
+    st.t = s.initial_temperature;
+    st.x = x0;
+    st.xopt = x0;
+    st.vm = vm0;
+    st.fstar.assign(static_cast<std::size_t>(s.neps), std::numeric_limits<double>::infinity());
+    st.nacp.assign(static_cast<std::size_t>(n), 0);
+  }
+
+  const auto start = Clock::now();
+  auto last_write = start;
+  const long evaluations_at_start = st.evaluations;
+  auto write = [&]() {
+    if (path.empty()) return;
+    write_file_atomically(path, checkpoint_text(st, fingerprint));
+    last_write = Clock::now();
+  };
+  auto result = [&](StopReason reason) {
+    return make_result(st, reason, resumed, st.evaluations - evaluations_at_start,
+                       seconds_since(start));
+  };
+  if (st.finished) return result(st.finish_reason);
+
+  const long per_temperature = static_cast<long>(s.nt) * s.ns * n;
+  while (true) {
+    if (s.max_evaluations > 0 && st.evaluations >= s.max_evaluations) {
+      write();
+      return result(StopReason::max_evaluations);
+    }
+    if (s.stop_requested && s.stop_requested()) {
+      write();
+      return result(StopReason::interrupted);
+    }
+    const bool temperature_done = step(fn, bounds, s, st);
+    if (temperature_done && s.progress) {
+      OptimiserProgress p;
+      p.algorithm = kAlgorithm;
+      p.step = st.temperatures_done;
+      p.temperature = st.t;
+      p.best_f = st.fopt;
+      p.evaluations = st.evaluations;
+      const double wall = seconds_since(start);
+      const long session = st.evaluations - evaluations_at_start;
+      p.evaluations_per_s = wall > 0.0 ? session / wall : 0.0;
+      double remaining = std::numeric_limits<double>::quiet_NaN();
+      if (st.finished)
+        remaining = 0.0;
+      else if (s.stop_rule != SaStopRule::goffe_eps)
+        remaining = static_cast<double>(sa_temperature_count(st.t, s.rt, s.min_temperature)) *
+                    static_cast<double>(per_temperature);
+      if (s.max_evaluations > 0) {
+        const double left = static_cast<double>(s.max_evaluations - st.evaluations);
+        remaining = std::isnan(remaining) ? left : std::min(remaining, left);
+      }
+      p.eta_s = p.evaluations_per_s > 0.0 ? remaining / p.evaluations_per_s
+                                          : std::numeric_limits<double>::quiet_NaN();
+      s.progress(p);
+    }
+    if (st.finished) {
+      write();
+      return result(st.finish_reason);
+    }
+    if (temperature_done && s.checkpoint.every_steps > 0 &&
+        st.temperatures_done % s.checkpoint.every_steps == 0) {
+      write();
+    } else if (s.checkpoint.every_s > 0.0 && seconds_since(last_write) >= s.checkpoint.every_s) {
+      write();
+    }
+  }
+}
+
+}  // namespace fesarm

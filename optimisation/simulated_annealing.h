@@ -1,0 +1,102 @@
+#pragma once
+// Simulated annealing of Corana, Marchesi, Martini & Ridella 1987 (ACM TOMS
+// 13:262) as modified by Goffe, Ferrier & Rogers 1994 (J. Econometrics
+// 60:65, program SIMANN 3.2), for minimisation in a box:
+//
+//   per temperature T: NT times { NS times { for h = 1..n:
+//       x'_h = x_h + U(-1,1) VM_h          (other coordinates unchanged)
+//       if x'_h is outside [LB_h, UB_h]: x'_h = LB_h + (UB_h - LB_h) U(0,1)
+//       f' = f(x'); accept if f' <= f, else with probability exp(-(f' - f)/T)
+//     }
+//     then for every h, with r_h = accepted trials of h / NS:
+//       r > 0.6: VM_h *= 1 + C (r - 0.6)/0.4;  r < 0.4: VM_h /= 1 + C (0.4 - r)/0.4
+//       VM_h = min(VM_h, UB_h - LB_h)
+//   }
+//   stop test; T <- RT T; restart from the best point found so far.
+//
+// Stop rules: Jagodnik et al. 2010 (sec. 2.2) stop "when the temperature fell
+// below 1e-6": after T <- RT T, stop if T < T_min. Goffe's rule: stop when
+// the final f of the last NEPS temperatures and the best f all agree to EPS.
+//
+// Why not a library: pagmo2 (which has Corana's SA and CMA-ES) is not
+// installed, and neither pagmo2's SA nor Simbody's CMAES optimiser can
+// checkpoint and resume in the middle of a run; pagmo's SA also does not
+// express Goffe's schedule exactly (its own temperature and range-reduction
+// scheme, no redraw-and-evaluate of out-of-bounds trials, no NEPS rule). A
+// run of the Jagodnik cost takes hours, so this implementation is written
+// around an exact, resumable state.
+//
+// Deviations from SIMANN (all documented in docs/optimisation.md): the
+// random generator is std::mt19937_64 (not RANMAR); the evaluation that
+// reaches max_evaluations is still used for acceptance and the best point;
+// non-finite f is +inf and never accepted.
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "optimisation/checkpoint.h"
+#include "optimisation/problem.h"
+#include "optimisation/progress.h"
+
+namespace fesarm {
+
+enum class SaStopRule {
+  min_temperature,  // T < min_temperature (Jagodnik 2010); the default
+  goffe_eps,        // Goffe's EPS/NEPS rule
+  either,           // whichever fires first
+};
+std::string to_string(SaStopRule rule);
+
+struct SimulatedAnnealingSettings {
+  int ns = 20;                  // NS, sweeps between step-length adjustments (Corana: 20)
+  int nt = 5;                   // NT, step adjustments per temperature; NS NT = 100 sweeps (Jagodnik)
+  double rt = 0.9;              // RT, temperature factor (Jagodnik 2010; Corana suggest 0.85)
+  // T0. A choice (REFERENCE sec. 2): Goffe's advice is a T0 at which the step
+  // lengths VM, once adapted, span the region of interest; find it with a
+  // trial run at RT = 1.5 from T = 1. 5.0 is the value of Goffe's Judge
+  // example driver; with RT = 0.9 and T_min = 1e-6 it gives 147 temperatures.
+  double initial_temperature = 5.0;
+  double step_adjust_c = 2.0;   // C, every coordinate (Corana / Goffe: 2)
+  Eigen::VectorXd initial_step; // VM at the start; empty: UB - LB (Goffe: "not very important")
+  SaStopRule stop_rule = SaStopRule::min_temperature;
+  double min_temperature = 1e-6;  // T_min (Jagodnik 2010)
+  double eps = 1e-6;            // EPS (Goffe)
+  int neps = 4;                 // NEPS (Goffe)
+  std::uint64_t seed = 1;
+  long max_evaluations = 0;     // 0: no limit. Not part of the fingerprint: a run stopped
+                                // by it can be resumed with a larger limit.
+  std::string problem_name;     // free text (one line) identifying the objective; fingerprinted
+  CheckpointSettings checkpoint;
+  ProgressCallback progress;    // once per temperature; e.g. print_progress_to_stderr
+  // Polled before every evaluation; returning true writes a checkpoint (if a
+  // path is set) and returns with StopReason::interrupted.
+  std::function<bool()> stop_requested;
+};
+// Throws std::invalid_argument naming the setting.
+void validate(const SimulatedAnnealingSettings& settings, int dimension);
+
+struct SimulatedAnnealingResult : OptimisationResult {
+  Eigen::VectorXd step_lengths;  // VM at the end
+  double temperature = 0.0;      // T at the end
+  long accepted = 0;             // accepted trials (Goffe's NACC)
+  long out_of_bounds = 0;        // trials redrawn inside the bounds (Goffe's NOBDS)
+};
+
+// Minimise f over `bounds` from x0 (inside the bounds). The first
+// evaluation is f(x0). With settings.checkpoint.path set, the state is written
+// there and, if the file exists and `resume` is set, the run continues from
+// it: the final result is then bit-identical to an uninterrupted run (for a
+// deterministic f). Throws std::invalid_argument for bad input, CheckpointError
+// for an unreadable or mismatched checkpoint; exceptions from f propagate
+// (the last checkpoint written stays valid).
+SimulatedAnnealingResult simulated_annealing(const Objective& f, const Bounds& bounds,
+                                             const Eigen::VectorXd& x0,
+                                             const SimulatedAnnealingSettings& settings);
+
+// Number of temperatures the T < T_min rule runs, counting the first, by
+// repeating T <- RT T exactly as the algorithm does.
+long sa_temperature_count(double initial_temperature, double rt, double min_temperature);
+
+}  // namespace fesarm

@@ -1,0 +1,5 @@
+fesarm_add_test(test_optimisation
+  test_parallel.cpp
+  test_checkpoint.cpp
+  test_simulated_annealing.cpp
+  test_cmaes.cpp)

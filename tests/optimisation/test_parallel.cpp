@@ -1,0 +1,51 @@
+#include <atomic>
+#include <stdexcept>
+#include <vector>
+
+#include <catch2/catch.hpp>
+
+#include "optimisation/parallel.h"
+#include "optimisation/random.h"
+
+using namespace fesarm;
+
+TEST_CASE("parallel_for calls every index exactly once", "[optimisation][parallel]") {
+  for (int threads : {1, 2, 3, 8, 0}) {
+    for (std::size_t count : {0u, 1u, 2u, 7u, 100u}) {
+      std::vector<std::atomic<int>> calls(count);
+      for (auto& c : calls) c = 0;
+      parallel_for(count, threads, [&](std::size_t i) { ++calls[i]; });
+      for (std::size_t i = 0; i < count; ++i) CHECK(calls[i] == 1);
+    }
+  }
+}
+
+TEST_CASE("parallel_for results are bit-identical for any thread count", "[optimisation][parallel]") {
+  // Each index has its own generator: no shared random state.
+  auto run = [](int threads) {
+    std::vector<double> out(64);
+    parallel_for(out.size(), threads, [&](std::size_t i) {
+      Rng rng(1000 + i);
+      double s = 0.0;
+      for (int k = 0; k < 1000; ++k) s += standard_normal(rng) / (k + 1.0);
+      out[i] = s;
+    });
+    return out;
+  };
+  const auto one = run(1);
+  CHECK(run(2) == one);
+  CHECK(run(5) == one);
+}
+
+TEST_CASE("parallel_for rethrows the exception of the lowest failing index", "[optimisation][parallel]") {
+  for (int threads : {1, 2, 4}) {
+    try {
+      parallel_for(50, threads, [](std::size_t i) {
+        if (i == 17 || i == 31 || i == 45) throw std::runtime_error("index " + std::to_string(i));
+      });
+      FAIL("no exception");
+    } catch (const std::runtime_error& e) {
+      CHECK(std::string(e.what()) == "index 17");
+    }
+  }
+}
