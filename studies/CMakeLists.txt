@@ -4,8 +4,12 @@ add_library(fesarm_studies STATIC
   jagodnik2010/controller_structure.cpp
   jagodnik2010/reaching_tasks.cpp
   jagodnik2010/trial_evaluation.cpp
+  jagodnik2010/study.cpp
+  stop_signal.cpp
   simulate_command.cpp)
 target_include_directories(fesarm_studies PUBLIC ${PROJECT_SOURCE_DIR})
+# The study calls its plotting script from the source tree.
+target_compile_definitions(fesarm_studies PRIVATE FESARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(fesarm_studies PUBLIC fesarm::optimisation fesarm::arm_models fesarm::engine)
 add_library(fesarm::studies ALIAS fesarm_studies)
 

@@ -1,5 +1,6 @@
 // fesarm command-line entry point. Subcommands:
-//   simulate CONFIG --out DIR [--set key=value]...   one planar reaching movement
+//   simulate CONFIG --out DIR [--set key=value]...      one planar reaching movement
+//   jagodnik2010 CONFIG --out DIR [--set key=value]...  the Jagodnik 2010 study
 #include <cstdio>
 #include <exception>
 
@@ -7,6 +8,8 @@
 
 #include "engine/config_reader.h"
 #include "engine/integrator.h"
+#include "optimisation/checkpoint.h"
+#include "studies/jagodnik2010/study.h"
 #include "studies/simulate_command.h"
 
 int main(int argc, char** argv) {
@@ -22,9 +25,23 @@ int main(int argc, char** argv) {
   sim->add_option("--set", sets, "override a config key, e.g. --set task.duration_s=1.5");
   sim->add_flag("-q,--quiet", quiet, "print nothing on success");
 
+  std::string study_config, study_out = "out/jagodnik2010";
+  std::vector<std::string> study_sets;
+  CLI::App* jag = app.add_subcommand(
+      "jagodnik2010", "Jagodnik 2010 PD study: optimise, Table 3, Table 4, figures, report (resumable)");
+  jag->add_option("config", study_config, "TOML study config")->required();
+  jag->add_option("--out", study_out, "output directory (checkpoints live here)")->capture_default_str();
+  jag->add_option("--set", study_sets, "override a config key, e.g. --set study.threads=1");
+
   CLI11_PARSE(app, argc, argv);
+  std::string command_line;
+  for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
   try {
     if (*sim) return fesarm::run_simulate(config, out, sets, quiet);
+    if (*jag) return fesarm::run_jagodnik2010_study(study_config, study_out, study_sets, command_line);
+  } catch (const fesarm::CheckpointError& e) {
+    std::fprintf(stderr, "fesarm: checkpoint error: %s\n", e.what());
+    return 2;
   } catch (const fesarm::ConfigError& e) {
     std::fprintf(stderr, "fesarm: error: %s\n", e.what());
     return 2;

@@ -1,0 +1,409 @@
+#include "studies/jagodnik2010/study.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "engine/atomic_file.h"
+#include "engine/trajectory.h"
+#include "optimisation/random.h"
+#include "studies/jagodnik2010/controller_structure.h"
+#include "studies/jagodnik2010/paper_values.h"
+#include "studies/jagodnik2010/reach_config.h"
+#include "studies/stop_signal.h"
+#include "studies/version.h"
+
+namespace fesarm {
+
+namespace fs = std::filesystem;
+
+Jagodnik2010StudyConfig read_jagodnik2010_study_config(const Config& c, const MuscleRegistry& registry) {
+  Jagodnik2010StudyConfig s;
+  s.arm = read_arm_options(c, registry);
+  read_integrator_settings(c, s.trial.simulation);
+  s.trial.simulation.duration_s = c.number("task.duration_s", 2.0, 0.0, 600.0, true);
+  s.trial.initial_activation = c.number("task.initial_activation", 0.0, 0.0, 1.0);
+  s.trial.success_band_deg = c.number("task.success_band_deg", 5.0, 0.0, 180.0, true);
+
+  s.controllers.clear();
+  if (!c.has("study.controllers")) {
+    s.controllers = {"2"};
+  } else if (const auto* arr = c.table().at_path("study.controllers").as_array()) {
+    for (std::size_t i = 0; i < arr->size(); ++i) {
+      const auto* v = arr->get(i)->as_string();
+      if (!v) c.fail("study.controllers", "must be an array of strings (\"24\", \"16\", \"2\")");
+      const std::string name = v->get();
+      if (name != "24" && name != "16" && name != "2")
+        c.fail("study.controllers", "unknown controller '" + name + "' (known: 24, 16, 2)");
+      s.controllers.push_back(name);
+    }
+    if (s.controllers.empty()) c.fail("study.controllers", "must not be empty");
+  } else {
+    c.fail("study.controllers", "must be an array of strings");
+  }
+  s.optimiser = c.string("study.optimiser", "cmaes", {"sa", "cmaes"});
+  s.seeds.clear();
+  for (double seed : c.numbers("study.seeds", std::vector<double>{1}, 0, 1, 1e15)) {
+    if (seed != std::floor(seed)) c.fail("study.seeds", "seeds must be whole numbers");
+    s.seeds.push_back(static_cast<std::uint64_t>(seed));
+  }
+  s.effort_weight_per_N = c.number("study.effort_weight_per_N", 0.05, 0.0, 100.0);
+  s.threads = static_cast<int>(c.integer("study.threads", 2, 1, 256));
+  const auto kpkd = c.numbers("study.initial_kp_kd", std::vector<double>{1.0, 0.2}, 2, -2, 2);
+  s.initial_kp_kd << kpkd[0], kpkd[1];
+  s.gain_bound = c.number("study.gain_bound", 2.0, 0.0, 100.0, true);
+
+  s.sa.initial_temperature = c.number("sa.initial_temperature", 5.0, 0.0, 1e6, true);
+  s.sa.rt = c.number("sa.rt", 0.9, 0.0, 1.0, true);
+  s.sa.ns = static_cast<int>(c.integer("sa.ns", 20, 1, 100000));
+  s.sa.nt = static_cast<int>(c.integer("sa.nt", 5, 1, 100000));
+  s.sa.min_temperature = c.number("sa.min_temperature", 1e-6, 0.0, 1e6, true);
+  s.sa.max_evaluations = c.integer("sa.max_evaluations", 0, 0, 1000000000);
+  s.sa.checkpoint.every_s = c.number("sa.checkpoint_every_s", 60.0, 0.0, 1e6);
+
+  s.cmaes.max_evaluations = c.integer("cmaes.max_evaluations", 600, 1, 1000000000);
+  s.cmaes.initial_sigma = c.number("cmaes.initial_sigma", 0.1, 0.0, 1.0, true);
+  s.cmaes.population_size = static_cast<int>(c.integer("cmaes.population_size", 0, 0, 10000));
+
+  s.evaluation_tasks = static_cast<int>(c.integer("evaluation.tasks", 1000, 1, 1000000));
+  s.evaluation_seed = static_cast<std::uint64_t>(c.integer("evaluation.seed", 2010, 0, 1L << 62));
+  s.robustness_seed = static_cast<std::uint64_t>(c.integer("evaluation.robustness_seed", 4, 0, 1L << 62));
+  s.friction_test_Nm = c.number("evaluation.friction_Nm", 1.0, 0.0, 100.0);
+  s.mass_test_scale = c.number("evaluation.mass_scale", 2.0, 0.0, 100.0, true);
+  if (c.table().at_path("evaluation.tests")) {
+    s.tests.clear();
+    const auto* arr = c.table().at_path("evaluation.tests").as_array();
+    c.has("evaluation.tests");
+    if (!arr) c.fail("evaluation.tests", "must be an array of strings");
+    for (std::size_t i = 0; i < arr->size(); ++i) {
+      const auto* v = arr->get(i)->as_string();
+      const std::string t = v ? v->get() : "";
+      if (t != "generality" && t != "robustness" && t != "friction" && t != "doubled_mass")
+        c.fail("evaluation.tests", "unknown test '" + t + "' (known: generality, robustness, friction, doubled_mass)");
+      s.tests.push_back(t);
+    }
+  }
+  s.p_only_comparison = c.boolean("figures.p_only_comparison", true);
+  s.low_weight_per_N = c.number("figures.low_weight_per_N", 0.005, 0.0, 100.0);
+  s.extra_run_evaluations = c.integer("figures.extra_run_evaluations", 120, 1, 1000000);
+  s.make_figures = c.boolean("figures.plot", true);
+  c.reject_unknown();
+  return s;
+}
+
+namespace {
+
+constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
+
+struct OptimisedController {
+  std::string controller;
+  std::uint64_t seed = 0;
+  std::string optimiser;
+  Eigen::VectorXd parameters;
+  Eigen::MatrixXd gains;
+  double cost = 0.0;
+  long evaluations = 0;
+  std::string stop_reason;
+  double wall_s = 0.0;
+  bool interrupted = false;
+};
+
+std::string num(double v, int prec = 4) {
+  if (!std::isfinite(v)) return "nan";
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.*f", prec, v);
+  return buf;
+}
+std::string pct(double ours, double paper) {
+  if (!std::isfinite(ours) || paper == 0.0) return "";
+  return num(100.0 * (ours - paper) / paper, 1) + " %";
+}
+
+class Study {
+ public:
+  Study(Jagodnik2010StudyConfig cfg, const MuscleRegistry& reg, fs::path out)
+      : cfg_(std::move(cfg)), reg_(reg), out_(std::move(out)) {}
+
+  // Cost of eq. (4) on the 12 training tasks, trials run with `threads`.
+  double training_cost(const Eigen::MatrixXd& G, double w, int threads, PooledCost* detail = nullptr) const {
+    const auto trials = run_trials(reg_, {cfg_.arm}, G, training_tasks(), cfg_.trial, threads);
+    const PooledCost c = pooled_cost(trials, w);
+    if (detail) *detail = c;
+    return c.cost;
+  }
+
+  OptimisedController optimise(GainStructure structure, const std::string& optimiser, std::uint64_t seed,
+                               double w, long cmaes_budget, const std::string& tag) const {
+    const int n = parameter_count(structure);
+    Bounds bounds{Eigen::VectorXd::Constant(n, -cfg_.gain_bound), Eigen::VectorXd::Constant(n, cfg_.gain_bound)};
+    Eigen::VectorXd start2(2);
+    start2 << cfg_.initial_kp_kd[0], cfg_.initial_kp_kd[1];
+    Eigen::VectorXd x0 = parameters_from_gains(structure, gain_matrix(GainStructure::shared2, start2));
+    x0 = x0.cwiseMax(bounds.lower).cwiseMin(bounds.upper);
+    fs::create_directories(out_ / "checkpoints");
+    const std::string ckpt = (out_ / "checkpoints" / (tag + ".ckpt")).string();
+    OptimisedController r;
+    r.controller = to_string(structure);
+    r.seed = seed;
+    r.optimiser = optimiser;
+    const std::string problem = "jagodnik2010 structure " + to_string(structure) + " W " + num(w, 6) +
+                                " fl_width " + num(reg_.resolve_constants(cfg_.arm.muscle_model, cfg_.arm.muscle_constants).at("fl_width"), 6);
+    std::fprintf(stderr, "== optimising controller %s (%d parameters) with %s, seed %llu, W = %g; checkpoint %s\n",
+                 r.controller.c_str(), n, optimiser.c_str(), static_cast<unsigned long long>(seed), w, ckpt.c_str());
+    OptimisationResult res;
+    if (optimiser == "sa") {
+      SimulatedAnnealingSettings s = cfg_.sa;
+      s.seed = seed;
+      s.problem_name = problem;
+      s.checkpoint.path = ckpt;
+      s.progress = print_progress_to_stderr;
+      s.stop_requested = stop_signal_received;
+      const int threads = cfg_.threads;
+      res = simulated_annealing(
+          [&](const Eigen::VectorXd& p) { return training_cost(gain_matrix(structure, p), w, threads); },
+          bounds, x0, s);
+    } else {
+      CmaesSettings s = cfg_.cmaes;
+      s.seed = seed;
+      s.max_evaluations = cmaes_budget;
+      s.problem_name = problem;
+      s.checkpoint.path = ckpt;
+      s.progress = print_progress_to_stderr;
+      s.stop_requested = stop_signal_received;
+      res = cmaes(make_parallel_batch_objective(
+                      [&](const Eigen::VectorXd& p) { return training_cost(gain_matrix(structure, p), w, 1); },
+                      cfg_.threads),
+                  bounds, x0, s);
+    }
+    r.parameters = res.x;
+    r.gains = gain_matrix(structure, res.x);
+    r.cost = res.f;
+    r.evaluations = res.evaluations;
+    r.stop_reason = to_string(res.stop_reason);
+    r.wall_s = res.session_wall_time_s;
+    r.interrupted = res.stop_reason == StopReason::interrupted;
+    return r;
+  }
+
+  std::vector<Jagodnik2010ArmOptions> arms_for(const std::string& test, std::size_t n) const {
+    Jagodnik2010ArmOptions a = cfg_.arm;
+    if (test == "friction") a.friction_Nm = cfg_.friction_test_Nm;
+    if (test == "doubled_mass") a.mass_scale = cfg_.arm.mass_scale * cfg_.mass_test_scale;
+    if (test != "robustness") return {a};
+    // Each muscle's Fmax scaled by U(0, 1) per trial (same draws for every controller).
+    std::vector<Jagodnik2010ArmOptions> arms(n, a);
+    Rng rng(cfg_.robustness_seed);
+    for (auto& arm : arms)
+      for (double& s : arm.strength_scale) s = uniform01(rng);
+    return arms;
+  }
+
+  void record_movement(const Eigen::MatrixXd& G, const std::string& file) const {
+    auto model = build_model(make_jagodnik2010_arm(cfg_.arm, reg_));
+    TrajectoryRecorder rec(*model);
+    ReachingTask task{{20, 20}, {80, 80}};
+    run_trial(reg_, cfg_.arm, G, task, cfg_.trial, &rec);
+    write_file_atomically((out_ / file).string(), to_csv(rec.trajectory()));
+  }
+
+  const Jagodnik2010StudyConfig& cfg() const { return cfg_; }
+  const fs::path& out() const { return out_; }
+
+ private:
+  Jagodnik2010StudyConfig cfg_;
+  const MuscleRegistry& reg_;
+  fs::path out_;
+};
+
+}  // namespace
+
+int run_jagodnik2010_study(const std::string& config_path, const std::string& out_dir,
+                           const std::vector<std::string>& overrides, const std::string& command_line) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  MuscleRegistry registry;
+  register_builtin_muscles(registry);
+  const Config config = Config::from_file(config_path, overrides);
+  const Jagodnik2010StudyConfig cfg = read_jagodnik2010_study_config(config, registry);
+  const fs::path out(out_dir);
+  fs::create_directories(out);
+  fs::remove(out / "report.md");  // only a finished study has a report
+  install_stop_signal_handlers();
+  Study study(cfg, registry, out);
+
+  // 1. Optimisation (Table 3), every controller and seed.
+  std::vector<OptimisedController> runs;
+  for (const std::string& c : cfg.controllers)
+    for (std::uint64_t seed : cfg.seeds) {
+      const std::string tag = c + "_" + cfg.optimiser + "_seed" + std::to_string(seed);
+      runs.push_back(study.optimise(gain_structure_from_string(c), cfg.optimiser, seed,
+                                    cfg.effort_weight_per_N, cfg.cmaes.max_evaluations, tag));
+      if (runs.back().interrupted) {
+        std::fprintf(stderr, "interrupted: checkpoint written; re-run the same command to resume\n");
+        return 130;
+      }
+    }
+  // Best run per controller, and the seed-to-seed spread of the gains.
+  std::vector<OptimisedController> best;
+  std::string runs_csv = "controller,optimiser,seed,cost,evaluations,stop_reason,session_wall_s,parameters\n";
+  for (const std::string& c : cfg.controllers) {
+    const OptimisedController* b = nullptr;
+    for (const auto& r : runs)
+      if (r.controller == c && (!b || r.cost < b->cost)) b = &r;
+    best.push_back(*b);
+  }
+  for (const auto& r : runs) {
+    runs_csv += r.controller + "," + r.optimiser + "," + std::to_string(r.seed) + "," + num(r.cost, 6) + "," +
+                std::to_string(r.evaluations) + "," + r.stop_reason + "," + num(r.wall_s, 1) + ",";
+    for (Eigen::Index i = 0; i < r.parameters.size(); ++i) runs_csv += (i ? " " : "") + num(r.parameters[i], 6);
+    runs_csv += "\n";
+  }
+  write_file_atomically((out / "optimisation_runs.csv").string(), runs_csv);
+
+  // 2. Table 3: the optimised controllers on the 12 training tasks.
+  std::string t3csv = "controller,quantity,paper,fesarm,difference_percent\n";
+  std::string t3md = "| controller | cost (paper) | cost (fesarm) | Δ | error ° (paper) | error ° (fesarm) | Δ | effort N (paper) | effort N (fesarm) | Δ |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  std::vector<PooledCost> table3;
+  for (const auto& b : best) {
+    PooledCost pc;
+    study.training_cost(b.gains, cfg.effort_weight_per_N, cfg.threads, &pc);
+    table3.push_back(pc);
+    const auto* p = jagodnik2010_paper::table3(b.controller);
+    const double pv[3] = {p->cost, p->error_deg, p->effort_N}, ov[3] = {pc.cost, pc.error_deg, pc.effort_N};
+    const char* q[3] = {"cost", "error_deg", "effort_N"};
+    t3md += "| " + b.controller;
+    for (int k = 0; k < 3; ++k) {
+      t3csv += b.controller + "," + q[k] + "," + num(pv[k], 2) + "," + num(ov[k], 3) + "," +
+               num(100 * (ov[k] - pv[k]) / pv[k], 2) + "\n";
+      t3md += " | " + num(pv[k], 2) + " | " + num(ov[k], 2) + " | " + pct(ov[k], pv[k]);
+    }
+    t3md += " |\n";
+  }
+  write_file_atomically((out / "table3.csv").string(), t3csv);
+
+  // Gains of every optimised controller.
+  std::string gains_csv = "controller,muscle,G_phi1,G_phi2,G_phi1dot,G_phi2dot\n";
+  for (const auto& b : best)
+    for (int m = 0; m < 6; ++m) {
+      gains_csv += b.controller + "," + jagodnik2010_muscles()[static_cast<std::size_t>(m)].name;
+      for (int k = 0; k < 4; ++k) gains_csv += "," + num(b.gains(m, k), 6);
+      gains_csv += "\n";
+    }
+  write_file_atomically((out / "gains.csv").string(), gains_csv);
+
+  // 3. Table 4.
+  const std::vector<ReachingTask> tasks = random_tasks(cfg.evaluation_tasks, cfg.evaluation_seed);
+  std::string t4csv = "controller,test,quantity,paper,fesarm,difference_percent\n";
+  std::string t4md = "| controller | test | error ° (paper / fesarm) | SS error ° (paper / fesarm) | effort N (paper / fesarm) | failed (paper / fesarm, of " +
+                     std::to_string(cfg.evaluation_tasks) + ") |\n|---|---|---|---|---|---|\n";
+  std::map<std::string, std::map<std::string, TestSummary>> table4;
+  for (const auto& b : best)
+    for (const std::string& test : cfg.tests) {
+      const auto trials = run_trials(registry, study.arms_for(test, tasks.size()), b.gains, tasks, cfg.trial, cfg.threads);
+      const TestSummary s = summarise(trials);
+      table4[b.controller][test] = s;
+      const auto* p = jagodnik2010_paper::table4(b.controller, test);
+      const double fail_paper_scaled = p->failed * cfg.evaluation_tasks / 1000.0;
+      t4csv += b.controller + "," + test + ",error_deg," + num(p->error_deg, 2) + "," + num(s.mean_error_deg, 3) + "," + num(100 * (s.mean_error_deg - p->error_deg) / p->error_deg, 2) + "\n";
+      t4csv += b.controller + "," + test + ",ss_error_deg," + num(p->ss_error_deg, 2) + "," + num(s.mean_ss_error_deg, 3) + "," + num(100 * (s.mean_ss_error_deg - p->ss_error_deg) / p->ss_error_deg, 2) + "\n";
+      t4csv += b.controller + "," + test + ",effort_N," + num(p->effort_N, 2) + "," + num(s.mean_effort_N, 3) + "," + num(100 * (s.mean_effort_N - p->effort_N) / p->effort_N, 2) + "\n";
+      t4csv += b.controller + "," + test + ",failed_per_1000," + std::to_string(p->failed) + "," + num(1000.0 * s.failed / s.trials, 1) + ",\n";
+      t4md += "| " + b.controller + " | " + test + " | " + num(p->error_deg, 2) + " / " + num(s.mean_error_deg, 2) + " (" + pct(s.mean_error_deg, p->error_deg) + ") | " +
+              num(p->ss_error_deg, 2) + " / " + num(s.mean_ss_error_deg, 2) + " (" + pct(s.mean_ss_error_deg, p->ss_error_deg) + ") | " +
+              num(p->effort_N, 2) + " / " + num(s.mean_effort_N, 2) + " (" + pct(s.mean_effort_N, p->effort_N) + ") | " +
+              num(fail_paper_scaled, 1) + " / " + std::to_string(s.failed) +
+              (s.integration_failures ? " (" + std::to_string(s.integration_failures) + " integrator failures)" : "") + " |\n";
+    }
+  write_file_atomically((out / "table4.csv").string(), t4csv);
+
+  // 4. Figures: Fig. 4 and the Discussion's comparisons.
+  const OptimisedController& fig4 = best.front().controller == "24" || best.size() == 1 ? best.front() : best.back();
+  study.record_movement(fig4.gains, "fig4_timeseries.csv");
+  std::string extras;
+  if (cfg.p_only_comparison) {
+    const auto p = study.optimise(GainStructure::p_only1, "cmaes", 1, cfg.effort_weight_per_N, cfg.extra_run_evaluations, "p_only_cmaes_seed1");
+    if (p.interrupted) return 130;
+    study.record_movement(p.gains, "p_only_timeseries.csv");
+    PooledCost pc;
+    study.training_cost(p.gains, cfg.effort_weight_per_N, cfg.threads, &pc);
+    extras += "- P-only controller (Discussion), Kp = " + num(p.parameters[0], 4) + ": 12-task cost " + num(pc.cost, 3) +
+              " (error " + num(pc.error_deg, 2) + "°, effort " + num(pc.effort_N, 2) + " N).\n";
+  }
+  if (cfg.low_weight_per_N > 0.0) {
+    const auto lw = study.optimise(GainStructure::shared2, "cmaes", 1, cfg.low_weight_per_N, cfg.extra_run_evaluations, "low_weight_cmaes_seed1");
+    if (lw.interrupted) return 130;
+    study.record_movement(lw.gains, "low_weight_timeseries.csv");
+    PooledCost pc;
+    study.training_cost(lw.gains, cfg.low_weight_per_N, cfg.threads, &pc);
+    extras += "- 2-parameter controller optimised with too low W = " + num(cfg.low_weight_per_N, 4) + " N⁻¹: Kp = " +
+              num(lw.parameters[0], 3) + ", Kd = " + num(lw.parameters[1], 3) + "; error " + num(pc.error_deg, 2) +
+              "°, effort " + num(pc.effort_N, 2) + " N.\n";
+  }
+  std::string figures_note;
+  if (cfg.make_figures) {
+    const std::string script = std::string(FESARM_SOURCE_DIR) + "/studies/jagodnik2010/plot_figures.py";
+    const std::string cmd = "/usr/bin/python3 " + script + " " + out.string() + " 2>&1";
+    const int rc = std::system(cmd.c_str());
+    figures_note = rc == 0 ? "" : "\n(figures not made: `" + cmd + "` failed; is python3-matplotlib installed?)\n";
+  }
+
+  // 5. Targets (issue 3) and the report.
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  std::string targets;
+  auto line = [&](bool met, const std::string& text) { targets += std::string("- ") + (met ? "**met**: " : "**missed**: ") + text + "\n"; };
+  for (std::size_t i = 0; i < best.size(); ++i) {
+    const auto* p = jagodnik2010_paper::table3(best[i].controller);
+    const double d = (table3[i].cost - p->cost) / p->cost;
+    line(std::fabs(d) <= 0.05, "Table 3 cost of controller " + best[i].controller + " within ±5 % of " + num(p->cost, 2) + ": " + num(table3[i].cost, 3) + " (" + pct(table3[i].cost, p->cost) + ")");
+  }
+  if (best.size() == 3) {
+    line(table3[2].cost < table3[1].cost && table3[1].cost < table3[0].cost, "costs ordered 24 < 16 < 2");
+  }
+  for (const auto& b : best) {
+    auto& t = table4[b.controller];
+    const auto* pg = jagodnik2010_paper::table4(b.controller, "generality");
+    if (t.count("generality")) {
+      const auto& g = t["generality"];
+      line(std::fabs(g.mean_error_deg - pg->error_deg) <= 0.1 * pg->error_deg && std::fabs(g.mean_effort_N - pg->effort_N) <= 0.1 * pg->effort_N && g.failed == 0,
+           "controller " + b.controller + ": generality error and effort within ±10 %, 0 failed: " + num(g.mean_error_deg, 2) + "°, " + num(g.mean_effort_N, 2) + " N, " + std::to_string(g.failed) + " failed");
+      if (t.count("friction")) {
+        const double r = t["friction"].mean_ss_error_deg / g.mean_ss_error_deg;
+        line(r >= 2.0 && r <= 4.0, "controller " + b.controller + ": friction SS error 2–4× generality: " + num(r, 2) + "× (paper " + num(jagodnik2010_paper::table4(b.controller, "friction")->ss_error_deg / pg->ss_error_deg, 2) + "×)");
+      }
+      if (t.count("doubled_mass")) {
+        const auto& dm = t["doubled_mass"];
+        const double r = dm.mean_effort_N / g.mean_effort_N - 1.0;
+        line(r >= 0.25 && r <= 0.5 && dm.failed == 0, "controller " + b.controller + ": doubled-mass effort 25–50 % above generality, 0 failures: +" + num(100 * r, 1) + " %, " + std::to_string(dm.failed) + " failed");
+      }
+    }
+    if (t.count("robustness")) {
+      const double per1000 = 1000.0 * t["robustness"].failed / t["robustness"].trials;
+      line(per1000 >= 50 && per1000 <= 200, "controller " + b.controller + ": robustness failures 50–200 per 1000: " + num(per1000, 0));
+    }
+  }
+
+  std::ostringstream rep;
+  rep << "# Jagodnik & van den Bogert 2010 in fesarm\n\n"
+      << "Generated by `" << command_line << "` (fesarm " << kVersion << "), config `" << config_path
+      << "`, wall time " << num(wall / 60.0, 1) << " min this session. Optimiser: " << cfg.optimiser
+      << ", seeds:";
+  for (auto s : cfg.seeds) rep << ' ' << s;
+  rep << "; evaluation: " << cfg.evaluation_tasks << " random tasks (seed " << cfg.evaluation_seed
+      << "), robustness strengths seed " << cfg.robustness_seed << ". Effective muscle constants:";
+  for (const auto& [k, v] : registry.resolve_constants(cfg.arm.muscle_model, cfg.arm.muscle_constants)) rep << ' ' << k << " = " << v << ';';
+  rep << "\n\n## Table 3 — optimised controllers on the 12 training tasks\n\n" << t3md
+      << "\nTolerance: ±5 % on the cost (issue 3).\n\n## Table 4 — tests on random tasks\n\n" << t4md
+      << "\nfesarm's failed count is out of " << cfg.evaluation_tasks
+      << " tasks; the paper's count is scaled to the same number of tasks. Mean error and effort are means "
+         "over trials of eq. (5)/(6); SS error is the mean over successful trials.\n\n"
+      << "## Targets\n\n" << targets << "\n## Optimisation runs\n\nSee `optimisation_runs.csv` (cost, evaluations, stop reason, gains per seed) "
+      << "and `gains.csv` (the best gain matrix of each controller).\n\n## Discussion comparisons\n\n" << extras
+      << "\n## Figures\n\n![Fig. 4](fig4.png)\n\n![P-only vs PD](p_only_vs_pd.png)\n\n![too-low W](low_weight.png)\n" << figures_note;
+  write_file_atomically((out / "report.md").string(), rep.str());
+  std::printf("%s\n%s", t3md.c_str(), t4md.c_str());
+  std::printf("\n%s\nreport: %s\n", targets.c_str(), (out / "report.md").c_str());
+  return 0;
+}
+
+}  // namespace fesarm

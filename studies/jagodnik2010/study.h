@@ -1,0 +1,52 @@
+#pragma once
+// The Jagodnik 2010 study end to end (`fesarm jagodnik2010 CONFIG --out DIR`):
+// optimise the PD gain structures on the 12 training tasks (eq. 4-6) with
+// simulated annealing (Goffe 1994) or CMA-ES, checkpointed and resumable;
+// evaluate each optimised controller on random tasks (generality,
+// robustness, added friction, doubled mass: Table 4); record Fig. 4 and the
+// Discussion's comparisons; write tables, figures and a report.
+// Config schema: docs/jagodnik2010.md.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "engine/config_reader.h"
+#include "optimisation/cmaes.h"
+#include "optimisation/simulated_annealing.h"
+#include "studies/jagodnik2010/trial_evaluation.h"
+
+namespace fesarm {
+
+struct Jagodnik2010StudyConfig {
+  std::vector<std::string> controllers{"2"};  // "24", "16", "2"
+  std::string optimiser = "cmaes";             // "sa" or "cmaes"
+  std::vector<std::uint64_t> seeds{1};
+  double effort_weight_per_N = 0.05;           // W of eq. (4)
+  int threads = 2;
+  Eigen::Vector2d initial_kp_kd{1.0, 0.2};     // starting point, as the 2-parameter structure
+  double gain_bound = 2.0;                     // gains in [-bound, bound]
+  SimulatedAnnealingSettings sa;
+  CmaesSettings cmaes;
+  int evaluation_tasks = 1000;
+  std::uint64_t evaluation_seed = 2010;
+  std::uint64_t robustness_seed = 4;
+  std::vector<std::string> tests{"generality", "robustness", "friction", "doubled_mass"};
+  double friction_test_Nm = 1.0;
+  double mass_test_scale = 2.0;
+  bool p_only_comparison = true;               // Discussion: P-only vs PD
+  double low_weight_per_N = 0.005;             // "too low W" run; 0 = off
+  long extra_run_evaluations = 120;            // CMA-ES budget of the two extra runs
+  bool make_figures = true;
+  Jagodnik2010ArmOptions arm;
+  TrialSettings trial;
+};
+
+Jagodnik2010StudyConfig read_jagodnik2010_study_config(const Config& config,
+                                                       const MuscleRegistry& registry);
+
+// Returns the exit code: 0 done, 130 interrupted (checkpointed; re-run the
+// same command to resume). Throws ConfigError / CheckpointError.
+int run_jagodnik2010_study(const std::string& config_path, const std::string& out_dir,
+                           const std::vector<std::string>& overrides, const std::string& command_line);
+
+}  // namespace fesarm
