@@ -1,4 +1,6 @@
 #include <atomic>
+#include <chrono>
+#include <thread>
 #include <stdexcept>
 #include <vector>
 
@@ -48,4 +50,18 @@ TEST_CASE("parallel_for rethrows the exception of the lowest failing index", "[o
       CHECK(std::string(e.what()) == "index 17");
     }
   }
+}
+
+TEST_CASE("parallel_for really runs bodies concurrently", "[optimisation][parallel]") {
+  // Index 0 waits until index 1 has started: possible only on two threads.
+  std::atomic<bool> second_started{false};
+  parallel_for(2, 2, [&](std::size_t i) {
+    if (i == 1) {
+      second_started = true;
+      return;
+    }
+    for (int k = 0; k < 2000 && !second_started; ++k)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  });
+  CHECK(second_started);
 }
