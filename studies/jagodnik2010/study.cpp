@@ -318,7 +318,11 @@ int run_jagodnik2010_study(const std::string& config_path, const std::string& ou
   write_file_atomically((out / "table4.csv").string(), t4csv);
 
   // 4. Figures: Fig. 4 and the Discussion's comparisons.
-  const OptimisedController& fig4 = best.front().controller == "24" || best.size() == 1 ? best.front() : best.back();
+  // Fig. 4 is the 24-parameter controller; without it, the first one studied.
+  const OptimisedController* fig4_ptr = &best.front();
+  for (const auto& b : best)
+    if (b.controller == "24") fig4_ptr = &b;
+  const OptimisedController& fig4 = *fig4_ptr;
   study.record_movement(fig4.gains, "fig4_timeseries.csv");
   std::string extras;
   if (cfg.p_only_comparison) {
