@@ -1,0 +1,129 @@
+// Jagodnik 2010 study pieces: gain structures, tasks, metrics (eq. 4-6, SS
+// error, failure), trial evaluation determinism across thread counts.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <set>
+
+#include "arm_models/jagodnik2010_arm.h"
+#include "optimisation/cmaes.h"
+#include "studies/jagodnik2010/controller_structure.h"
+#include "studies/jagodnik2010/reaching_tasks.h"
+#include "studies/jagodnik2010/trial_evaluation.h"
+
+using namespace fesarm;
+
+TEST_CASE("gain structures: 24, 16 and 2 parameters map to G as the paper describes", "[jagodnik]") {
+  CHECK(parameter_count(GainStructure::full24) == 24);
+  CHECK(parameter_count(GainStructure::mono16) == 16);
+  CHECK(parameter_count(GainStructure::shared2) == 2);
+  Eigen::VectorXd p16 = Eigen::VectorXd::LinSpaced(16, 1, 16);
+  const Eigen::MatrixXd G16 = gain_matrix(GainStructure::mono16, p16);
+  // Monoarticular muscles have no gain on the joint they do not cross.
+  for (int m : {0, 1}) CHECK((G16(m, 1) == 0.0 && G16(m, 3) == 0.0));  // deltoids: no elbow
+  for (int m : {4, 5}) CHECK((G16(m, 0) == 0.0 && G16(m, 2) == 0.0));  // triceps short, brachialis
+  CHECK((G16.row(2).array() != 0.0).all());  // biceps crosses both
+  CHECK(parameters_from_gains(GainStructure::mono16, G16) == p16);
+
+  Eigen::VectorXd p2(2);
+  p2 << 0.8, 0.15;
+  const Eigen::MatrixXd G2 = gain_matrix(GainStructure::shared2, p2);
+  // Signs from the moment arms: a flexor (d > 0) is stimulated when its joint
+  // is short of the target (phi - target < 0), so its angle gain is -Kp.
+  CHECK(G2(0, 0) == -0.8);   // anterior deltoid, shoulder flexor
+  CHECK(G2(1, 0) == 0.8);    // posterior deltoid, extensor
+  CHECK(G2(2, 1) == -0.8);   // biceps, elbow flexor
+  CHECK(G2(3, 3) == 0.15);   // triceps long, elbow extensor, velocity gain
+  CHECK(G2(5, 0) == 0.0);    // brachialis does not cross the shoulder
+  CHECK(parameters_from_gains(GainStructure::shared2, G2).isApprox(p2));
+  CHECK_THROWS_WITH(gain_matrix(GainStructure::full24, p2), Catch::Contains("24 parameters"));
+  CHECK_THROWS_WITH(gain_structure_from_string("12"), Catch::Contains("known: 24, 16, 2"));
+}
+
+TEST_CASE("training tasks: the 12 combinations of 20/80 deg with start != end", "[jagodnik]") {
+  const auto tasks = training_tasks();
+  REQUIRE(tasks.size() == 12);
+  std::set<std::pair<std::pair<double, double>, std::pair<double, double>>> seen;
+  for (const auto& t : tasks) {
+    for (int j = 0; j < 2; ++j) {
+      CHECK((t.start_deg[j] == 20.0 || t.start_deg[j] == 80.0));
+      CHECK((t.target_deg[j] == 20.0 || t.target_deg[j] == 80.0));
+    }
+    CHECK(t.start_deg != t.target_deg);
+    seen.insert({{t.start_deg[0], t.start_deg[1]}, {t.target_deg[0], t.target_deg[1]}});
+  }
+  CHECK(seen.size() == 12);
+  const auto r1 = random_tasks(50, 7), r2 = random_tasks(50, 7), r3 = random_tasks(50, 8);
+  CHECK(r1[49].target_deg == r2[49].target_deg);
+  CHECK(r1[0].start_deg != r3[0].start_deg);
+  for (const auto& t : r1) CHECK((t.start_deg.minCoeff() >= 20 && t.target_deg.maxCoeff() <= 80));
+}
+
+TEST_CASE("metrics: eq. (5)/(6), steady state and failure on movements with known answers", "[jagodnik]") {
+  MuscleRegistry reg;
+  register_builtin_muscles(reg);
+  Jagodnik2010ArmOptions arm;
+  TrialSettings ts;
+  ts.simulation.duration_s = 0.5;
+  const Eigen::MatrixXd zero = Eigen::MatrixXd::Zero(6, 4);
+  // Zero gains: no stimulation, relaxed muscles with slack tendons: the arm
+  // stays where it starts, so eq. (5) is the constant offset exactly and
+  // the effort (eq. 6) is zero.
+  const TrialOutcome far = run_trial(reg, arm, zero, {{30, 40}, {60, 80}}, ts);
+  REQUIRE(far.integrated);
+  CHECK(far.metrics.error_deg() == Approx(std::sqrt((30.0 * 30 + 40.0 * 40) / 2)).epsilon(1e-6));
+  CHECK(far.metrics.effort_N() == Approx(0.0).margin(1e-6));
+  CHECK(far.metrics.failed);
+  CHECK(std::isnan(far.metrics.steady_state_error_deg()));
+  // Start inside the 5-deg band: success, steady state from t = 0, SS error = RMS offset.
+  const TrialOutcome near = run_trial(reg, arm, zero, {{58, 77}, {60, 80}}, ts);
+  CHECK_FALSE(near.metrics.failed);
+  CHECK(near.metrics.steady_state_start_s == 0.0);
+  CHECK(near.metrics.steady_state_error_deg() == Approx(std::sqrt((4.0 + 9.0) / 2)).epsilon(1e-6));
+  // Pooling two movements is eq. (5) over N_m = 2.
+  const PooledCost c = pooled_cost({far, near}, 0.05);
+  CHECK(c.error_deg == Approx(std::sqrt((900.0 + 1600 + 4 + 9) / 4)).epsilon(1e-6));
+  CHECK(c.cost == Approx(c.error_deg + 0.05 * c.effort_N));
+  const TestSummary s = summarise({far, near});
+  CHECK(s.failed == 1);
+  CHECK(s.mean_ss_error_deg == Approx(near.metrics.steady_state_error_deg()));
+}
+
+TEST_CASE("trial evaluation and a short optimisation are identical on 1 and 2 threads", "[jagodnik][determinism]") {
+  MuscleRegistry reg;
+  register_builtin_muscles(reg);
+  TrialSettings ts;
+  ts.simulation.duration_s = 0.3;  // short movements keep the test quick
+  const auto tasks = training_tasks();
+  auto cost = [&](const Eigen::VectorXd& p, int threads) {
+    return pooled_cost(run_trials(reg, {Jagodnik2010ArmOptions{}}, gain_matrix(GainStructure::shared2, p), tasks, ts, threads), 0.05).cost;
+  };
+  Eigen::VectorXd p(2);
+  p << 1.0, 0.2;
+  CHECK(cost(p, 1) == cost(p, 2));  // bit-identical
+  Bounds b{Eigen::VectorXd::Constant(2, -2.0), Eigen::VectorXd::Constant(2, 2.0)};
+  CmaesSettings s;
+  s.max_evaluations = 12;
+  s.seed = 3;
+  const auto r1 = cmaes(make_parallel_batch_objective([&](const Eigen::VectorXd& x) { return cost(x, 1); }, 1), b, p, s);
+  const auto r2 = cmaes(make_parallel_batch_objective([&](const Eigen::VectorXd& x) { return cost(x, 1); }, 2), b, p, s);
+  CHECK(r1.f == r2.f);
+  CHECK(r1.x == r2.x);
+}
+
+TEST_CASE("robustness strengths and integrator failures are reported, not fatal", "[jagodnik][bad-input]") {
+  MuscleRegistry reg;
+  register_builtin_muscles(reg);
+  TrialSettings ts;
+  ts.simulation.duration_s = 0.3;
+  ts.simulation.integrator.max_steps_per_output = 2;  // forces CVODE to give up
+  Eigen::MatrixXd G = gain_matrix(GainStructure::shared2, Eigen::Vector2d(1.0, 0.2));
+  const auto trials = run_trials(reg, {Jagodnik2010ArmOptions{}}, G, {{{20, 20}, {80, 80}}}, ts, 1);
+  REQUIRE(trials.size() == 1);
+  CHECK_FALSE(trials[0].integrated);
+  CHECK_THAT(trials[0].error, Catch::Contains("CVODE"));
+  CHECK(std::isinf(pooled_cost(trials, 0.05).cost));
+  const TestSummary s = summarise(trials);
+  CHECK(s.integration_failures == 1);
+  CHECK(s.failed == 1);
+}
