@@ -66,6 +66,9 @@ Jagodnik2010StudyConfig read_jagodnik2010_study_config(const Config& c, const Mu
   s.cmaes.max_evaluations = c.integer("cmaes.max_evaluations", 600, 1, 1000000000);
   s.cmaes.initial_sigma = c.number("cmaes.initial_sigma", 0.1, 0.0, 1.0, true);
   s.cmaes.population_size = static_cast<int>(c.integer("cmaes.population_size", 0, 0, 10000));
+  // Cost differences below ~1e-4 are below the integrator's accuracy (rtol 1e-6).
+  s.cmaes.tolfun = c.number("cmaes.tolfun", 1e-4, 0.0, 1e3);
+  s.cmaes.tolx = c.number("cmaes.tolx", 1e-6, 0.0, 1e3);
 
   s.evaluation_tasks = static_cast<int>(c.integer("evaluation.tasks", 1000, 1, 1000000));
   s.evaluation_seed = static_cast<std::uint64_t>(c.integer("evaluation.seed", 2010, 0, 1L << 62));
