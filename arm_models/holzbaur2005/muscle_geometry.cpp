@@ -1,0 +1,127 @@
+#include "arm_models/holzbaur2005/muscle_geometry.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "arm_models/holzbaur2005/arm_eval.h"
+
+namespace fesarm {
+
+using holz::D1;
+using holz::D2;
+
+namespace {
+void check(const Eigen::VectorXd& q) {
+  if (q.size() != kHolzbaurDofs) throw std::invalid_argument("holzbaur2005: q must have 5 entries");
+}
+}  // namespace
+
+void compute_muscle_geometry(const HolzbaurArm& arm, HolzbaurData& data, const Eigen::VectorXd& q) {
+  check(q);
+  D1 qd[kHolzbaurDofs];
+  holz::seed(q.data(), qd);
+  holz::Kinematics<D1> k;
+  holz::eval_kinematics(arm, qd, k);
+  data.q = q;
+  data.length_m.resize(arm.num_muscles());
+  data.moment_arm_m.resize(arm.num_muscles(), kHolzbaurDofs);
+  data.wraps_engaged.resize(static_cast<std::size_t>(arm.num_muscles()));
+  for (int i = 0; i < arm.num_muscles(); ++i) {
+    const D1 L = holz::muscle_length(arm, i, k, &data.wraps_engaged[static_cast<std::size_t>(i)]);
+    data.length_m[i] = L.v;
+    for (int j = 0; j < kHolzbaurDofs; ++j) data.moment_arm_m(i, j) = -L.d[j];
+  }
+}
+
+Eigen::VectorXd muscle_lengths_m(const HolzbaurArm& arm, HolzbaurData& data, const Eigen::VectorXd& q) {
+  check(q);
+  holz::Kinematics<double> k;
+  holz::eval_kinematics(arm, q.data(), k);
+  Eigen::VectorXd L(arm.num_muscles());
+  data.wraps_engaged.resize(static_cast<std::size_t>(arm.num_muscles()));
+  for (int i = 0; i < arm.num_muscles(); ++i)
+    L[i] = holz::muscle_length(arm, i, k, &data.wraps_engaged[static_cast<std::size_t>(i)]);
+  return L;
+}
+
+std::array<Eigen::MatrixXd, kHolzbaurDofs> moment_arm_derivatives(const HolzbaurArm& arm, HolzbaurData& data,
+                                                                  const Eigen::VectorXd& q) {
+  check(q);
+  D2 qd[kHolzbaurDofs];
+  holz::seed(q.data(), qd);
+  holz::Kinematics<D2> k;
+  holz::eval_kinematics(arm, qd, k);
+  std::array<Eigen::MatrixXd, kHolzbaurDofs> dR;
+  for (auto& m : dR) m.resize(arm.num_muscles(), kHolzbaurDofs);
+  for (int i = 0; i < arm.num_muscles(); ++i) {
+    const D2 L = holz::muscle_length(arm, i, k);
+    for (int j = 0; j < kHolzbaurDofs; ++j)
+      for (int kk = 0; kk < kHolzbaurDofs; ++kk) dR[kk](i, j) = -L.d[j].d[kk];
+  }
+  data.q = q;
+  return dR;
+}
+
+Eigen::VectorXd lengthening_speeds_mps(const HolzbaurArm& arm, HolzbaurData& data, const Eigen::VectorXd& q,
+                                       const Eigen::VectorXd& qdot) {
+  if (qdot.size() != kHolzbaurDofs) throw std::invalid_argument("holzbaur2005: qdot must have 5 entries");
+  compute_muscle_geometry(arm, data, q);
+  return -data.moment_arm_m * qdot;
+}
+
+Eigen::VectorXd max_isometric_force_N(const HolzbaurArm& arm, HolzbaurData& data, const Eigen::VectorXd& q,
+                                      Eigen::VectorXd* normalised_fibre_length) {
+  const OsimMuscleCurves& cv = arm.osim().curves;
+  if (!cv.present) throw std::invalid_argument("holzbaur2005: the model file has no Schutte1993Muscle curves in <defaults>");
+  const Eigen::VectorXd L = muscle_lengths_m(arm, data, q);
+  Eigen::VectorXd f(arm.num_muscles());
+  if (normalised_fibre_length) normalised_fibre_length->resize(arm.num_muscles());
+  for (int i = 0; i < arm.num_muscles(); ++i) {
+    const HolzbaurMuscle& mu = arm.muscle(i);
+    const double lopt = mu.optimal_fibre_length_m, lts = mu.tendon_slack_length_m;
+    const double h = lopt * std::sin(mu.pennation_angle_rad);  // constant fibre thickness
+    auto along = [&](double lm) { return std::sqrt(std::max(lm * lm - h * h, 0.0)); };  // l_M cos(alpha)
+    // residual(lm) = tendon force - fibre force along the tendon (per F0); increasing in lm... search by bisection.
+    auto residual = [&](double lm) {
+      const double cosa = along(lm) / lm;
+      const double lt = L[i] - along(lm);
+      const double ft = cv.tendon_force_length((lt - lts) / lts);
+      const double fm = (cv.active_force_length(lm / lopt) + cv.passive_force_length(lm / lopt)) * cosa;
+      return ft - fm;
+    };
+    // Fibre length range: from max(h, 0.3 lopt) up to the length with a slack tendon.
+    double lo = std::max(h * 1.0000001, 1e-6 * lopt);
+    double hi = std::sqrt(std::max(L[i] - lts, 0.0) * std::max(L[i] - lts, 0.0) + h * h);
+    double lm;
+    // residual(lo) > 0 (short fibres, stretched tendon), residual(hi) <= 0 (slack tendon).
+    if (!(hi > lo)) {
+      lm = lo;  // muscle-tendon shorter than the slack tendon: fibres at their minimum
+    } else if (residual(hi) >= 0.0) {
+      lm = hi;  // fibres carry no force with a slack tendon
+    } else if (residual(lo) <= 0.0) {
+      lm = lo;
+    } else {
+      for (int it = 0; it < 100 && hi - lo > 1e-12; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        if (residual(mid) > 0.0) lo = mid; else hi = mid;
+      }
+      lm = 0.5 * (lo + hi);
+    }
+    const double cosa = along(lm) / lm;
+    f[i] = mu.max_isometric_force_N * std::max(cv.active_force_length(lm / lopt), 0.0) * cosa;
+    if (normalised_fibre_length) (*normalised_fibre_length)[i] = lm / lopt;
+  }
+  return f;
+}
+
+std::vector<std::string> engaged_wraps(const HolzbaurArm& arm, const HolzbaurData& data, int muscle) {
+  std::vector<std::string> out;
+  const OsimModel& m = arm.osim();
+  const OsimMuscle& mu = m.muscles[static_cast<std::size_t>(arm.muscle(muscle).osim_index)];
+  const unsigned e = data.wraps_engaged[static_cast<std::size_t>(muscle)];
+  for (std::size_t w = 0; w < mu.wraps.size(); ++w)
+    if (e & (1u << w)) out.push_back(m.wrap_objects[static_cast<std::size_t>(mu.wraps[w].wrap_object)].name);
+  return out;
+}
+
+}  // namespace fesarm

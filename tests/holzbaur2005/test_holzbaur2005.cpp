@@ -1,0 +1,392 @@
+// Tests of the Holzbaur 2005 arm (issue 4): reader, kinematics, muscle paths
+// against OpenSim 4.6's reference tables, exact derivatives vs finite
+// differences, gravity, Jacobian, engine integration.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <random>
+#include <sstream>
+
+#include "arm_models/holzbaur2005/arm_statics.h"
+#include "arm_models/holzbaur2005/holzbaur2005_arm.h"
+#include "arm_models/holzbaur2005/muscle_geometry.h"
+#include "engine/data.h"
+#include "engine/forward_dynamics.h"
+#include "muscles/muscle_registry.h"
+#include "reference_data.h"
+
+using fesarm::HolzbaurArm;
+using fesarm::HolzbaurArmOptions;
+namespace S = SimTK;
+
+namespace {
+
+std::shared_ptr<const HolzbaurArm> arm16() {
+  static std::shared_ptr<const HolzbaurArm> a = [] {
+    HolzbaurArmOptions o;
+    o.osim_path = fesarm::holzbaur2005_default_osim_path();
+    return HolzbaurArm::load(o);
+  }();
+  return a;
+}
+
+Eigen::VectorXd vec(const double* q) { Eigen::VectorXd v(5); for (int i = 0; i < 5; ++i) v[i] = q[i]; return v; }
+
+// Random postures inside the coordinate ranges (shoulder_elv 10..120 deg).
+std::vector<Eigen::VectorXd> postures(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  const double lo[5] = {-1.2, 0.2, -1.3, 0.2, -1.3}, hi[5] = {2.0, 2.1, 0.2, 2.1, 1.3};
+  std::vector<Eigen::VectorXd> out;
+  for (int k = 0; k < n; ++k) {
+    Eigen::VectorXd q(5);
+    for (int i = 0; i < 5; ++i) q[i] = std::uniform_real_distribution<double>(lo[i], hi[i])(rng);
+    out.push_back(q);
+  }
+  return out;
+}
+
+std::string slurp(const std::string& p) { std::ifstream in(p); std::stringstream s; s << in.rdbuf(); return s.str(); }
+
+}  // namespace
+
+TEST_CASE("holzbaur2005_loads_16_muscles_with_file_values", "[holzbaur2005]") {
+  const auto arm = arm16();
+  REQUIRE(arm->num_muscles() == 16);
+  // muscles16.csv (F0 from the file, 50 % scaling, lopt, lts, pennation).
+  struct Row { const char* n; double F0, lopt, lts, pen; };
+  const Row rows[] = {{"BIClong", 624.3, 0.1157, 0.2723, 0.0},    {"BICshort", 435.56, 0.1321, 0.1923, 0.0},
+                      {"BRA", 987.26, 0.0858, 0.0535, 0.0},       {"DELT1", 1142.6, 0.0976, 0.093, 0.383972},
+                      {"DELT2", 1142.6, 0.1078, 0.1095, 0.261799}, {"DELT3", 259.88, 0.1367, 0.038, 0.314159},
+                      {"INFSP", 1210.84, 0.0755, 0.0308, 0.322886}, {"LAT1", 389.1, 0.254, 0.12, 0.436332},
+                      {"LAT2", 389.1, 0.2324, 0.1765, 0.331613},  {"LAT3", 281.66, 0.2789, 0.1403, 0.366519},
+                      {"PECM1", 364.41, 0.1442, 0.0028, 0.296706}, {"PECM3", 390.55, 0.1385, 0.132, 0.436332},
+                      {"PT", 566.22, 0.0492, 0.098, 0.174533},    {"SUPSP", 487.82, 0.0682, 0.0395, 0.122173},
+                      {"TRIlat", 624.3, 0.1138, 0.098, 0.15708},  {"TRImed", 624.3, 0.1138, 0.0908, 0.15708}};
+  const int npts[] = {11, 8, 4, 4, 4, 3, 2, 5, 5, 5, 4, 5, 5, 3, 5, 5};
+  int k = 0;
+  for (const Row& r : rows) {
+    const int i = arm->muscle_index(r.n);
+    REQUIRE(i >= 0);
+    const auto& m = arm->muscle(i);
+    CHECK(m.file_max_isometric_force_N == Approx(r.F0));
+    CHECK(m.max_isometric_force_N == Approx(0.5 * r.F0));
+    CHECK(m.optimal_fibre_length_m == Approx(r.lopt));
+    CHECK(m.tendon_slack_length_m == Approx(r.lts));
+    CHECK(m.pennation_angle_rad == Approx(r.pen).margin(1e-6));
+    CHECK(arm->osim().muscles[m.osim_index].points.size() == static_cast<std::size_t>(npts[k++]));
+  }
+  // Every other muscle is loadable too.
+  HolzbaurArmOptions all;
+  all.osim_path = fesarm::holzbaur2005_default_osim_path();
+  all.muscles.clear();
+  const auto full = HolzbaurArm::load(all);
+  CHECK(full->num_muscles() == 50);
+  auto data = fesarm::make_holzbaur_data(*full);
+  const Eigen::VectorXd L = fesarm::muscle_lengths_m(*full, data, Eigen::VectorXd::Zero(5));
+  CHECK(L.allFinite());
+  CHECK(L.minCoeff() > 0.0);
+}
+
+TEST_CASE("holzbaur2005_reader_reports_element_and_line", "[holzbaur2005][reader]") {
+  const std::string text = slurp(fesarm::holzbaur2005_default_osim_path());
+  auto expect_error = [&](const std::string& from, const std::string& to, const std::string& needle) {
+    std::string t = text;
+    const auto at = t.find(from);
+    REQUIRE(at != std::string::npos);
+    t.replace(at, from.size(), to);
+    try {
+      fesarm::read_osim_model_from_string(t, "bad.osim");
+      FAIL("no error for " << needle);
+    } catch (const fesarm::OsimError& e) {
+      INFO(e.what());
+      CHECK(std::string(e.what()).find(needle) != std::string::npos);
+    }
+  };
+  {  // an unsupported joint type, named with its line
+    std::string t = text;
+    const auto at = t.find("<CustomJoint name=\"elbow\">");
+    REQUIRE(at != std::string::npos);
+    const auto close = t.find("</CustomJoint>", at);
+    t.replace(close, 14, "</BallJoint>");
+    t.replace(at, 12, "<BallJoint");
+    try {
+      fesarm::read_osim_model_from_string(t, "bad.osim");
+      FAIL("no error for BallJoint");
+    } catch (const fesarm::OsimError& e) {
+      INFO(e.what());
+      CHECK(std::string(e.what()).find("<BallJoint name=\"elbow\"> (line 3212)") != std::string::npos);
+      CHECK(std::string(e.what()).find("unsupported joint type") != std::string::npos);
+    }
+  }
+  expect_error("<parent_body> humerus </parent_body>", "<parent_body> humerusX </parent_body>", "humerusX");
+  expect_error("<location_in_parent> 0.006100000000 -0.290400000000", "<location_in_parent> 0.0061x -0.290400000000",
+               "bad number '0.0061x'");
+  expect_error("<wrap_object> Elbow_BIC_BRD </wrap_object>", "<wrap_object> NoSuchWrap </wrap_object>",
+               "<Schutte1993Muscle name=\"BIClong\"> (line 906)");
+  expect_error("<inner_radius> 0.00800000 </inner_radius>", "<inner_radius> -0.008 </inner_radius>",
+               "<WrapTorus name=\"INFSP\"> (line 2675) > <inner_radius>: must be > 0");
+  // Supported-but-ignored content is listed.
+  const fesarm::OsimModel m = fesarm::read_osim_model_from_string(text, "ok.osim");
+  const std::string w = fesarm::ignored_content_warning(m);
+  CHECK(w.find("VisibleObject") != std::string::npos);
+  CHECK(w.find("MarkerSet") != std::string::npos);
+  // 79 of the 94 transform axes naming a coordinate have no function (identity).
+  int identity = 0;
+  for (const auto& b : m.bodies)
+    for (const auto& ax : b.joint.axes) if (ax.coordinate >= 0 && ax.function < 0) ++identity;
+  CHECK(identity == 79);
+}
+
+TEST_CASE("holzbaur2005_kinematics_match_opensim_body_origins", "[holzbaur2005][reference]") {
+  const auto arm = arm16();
+  const auto rows = fesarm::test::read_reference_bodies(FESARM_HOLZBAUR2005_REFERENCE_DIR);
+  double max_err = 0.0;
+  for (const auto& r : rows) {
+    for (const auto& [body, p] : r.origin) {
+      const auto pose = fesarm::body_pose(*arm, vec(r.q), body);
+      for (int i = 0; i < 3; ++i) max_err = std::max(max_err, std::fabs(pose.p_TB[i] - p[i]));
+    }
+  }
+  std::printf("holzbaur2005: body origins vs OpenSim: max |error| = %.3g m over %zu postures\n", max_err, rows.size());
+  CHECK(max_err < 1e-5);
+}
+
+TEST_CASE("holzbaur2005_lengths_and_moment_arms_match_opensim", "[holzbaur2005][reference]") {
+  const auto arm = arm16();
+  auto data = fesarm::make_holzbaur_data(*arm);
+  const auto rows = fesarm::test::read_reference_geometry(FESARM_HOLZBAUR2005_REFERENCE_DIR);
+  std::map<std::string, std::vector<double>> len_err, ma_err;
+  std::map<int, Eigen::VectorXd> cacheL;
+  std::map<int, Eigen::MatrixXd> cacheR;
+  for (const auto& r : rows) {
+    if (!cacheL.count(r.posture_id)) {
+      fesarm::compute_muscle_geometry(*arm, data, vec(r.q));
+      cacheL[r.posture_id] = data.length_m;
+      cacheR[r.posture_id] = data.moment_arm_m;
+    }
+    const int i = arm->muscle_index(r.muscle);
+    REQUIRE(i >= 0);
+    len_err[r.muscle].push_back(cacheL[r.posture_id][i] - r.mt_length);
+    if (r.fd_step_disagreement < 1e-3)
+      for (int j = 0; j < 5; ++j) ma_err[r.muscle].push_back(cacheR[r.posture_id](i, j) - r.fdma[j]);
+  }
+  auto rms = [](const std::vector<double>& v) { double s = 0; for (double x : v) s += x * x; return v.empty() ? 0.0 : std::sqrt(s / v.size()); };
+  double worst_len = 0, worst_ma = 0;
+  std::vector<double> all_len, all_ma;
+  for (const auto& [m, e] : len_err) {
+    const double lr = rms(e), mr = rms(ma_err[m]);
+    double lmax = 0; for (double x : e) lmax = std::max(lmax, std::fabs(x));
+    std::printf("holzbaur2005 ref %-8s length RMS %7.3f mm (max %7.3f mm)  moment-arm RMS %7.3f mm\n", m.c_str(),
+                1e3 * lr, 1e3 * lmax, 1e3 * mr);
+    worst_len = std::max(worst_len, lr);
+    worst_ma = std::max(worst_ma, mr);
+    all_len.insert(all_len.end(), e.begin(), e.end());
+    all_ma.insert(all_ma.end(), ma_err[m].begin(), ma_err[m].end());
+  }
+  std::printf("holzbaur2005 ref ALL length RMS %.3f mm, moment-arm RMS %.3f mm; worst muscle %.3f / %.3f mm\n",
+              1e3 * rms(all_len), 1e3 * rms(all_ma), 1e3 * worst_len, 1e3 * worst_ma);
+  CHECK(rms(all_len) < 1e-3);
+  CHECK(rms(all_ma) < 2e-3);  // see docs/holzbaur2005.md: ellipsoid wrapping plane differs from OpenSim's hybrid
+}
+
+TEST_CASE("holzbaur2005_moment_arms_equal_minus_dL_dq", "[holzbaur2005][derivatives]") {
+  const auto arm = arm16();
+  auto data = fesarm::make_holzbaur_data(*arm);
+  const double h = 1e-6;
+  int checked = 0, skipped = 0;
+  double worst = 0.0;
+  for (const Eigen::VectorXd& q : postures(40, 7)) {
+    fesarm::compute_muscle_geometry(*arm, data, q);
+    const Eigen::MatrixXd R = data.moment_arm_m;
+    const auto engaged = data.wraps_engaged;
+    for (int j = 0; j < 5; ++j) {
+      Eigen::VectorXd qp = q, qm = q;
+      qp[j] += h; qm[j] -= h;
+      const Eigen::VectorXd Lp = fesarm::muscle_lengths_m(*arm, data, qp);
+      const auto ep = data.wraps_engaged;
+      const Eigen::VectorXd Lm = fesarm::muscle_lengths_m(*arm, data, qm);
+      const auto em = data.wraps_engaged;
+      for (int i = 0; i < arm->num_muscles(); ++i) {
+        if (ep[i] != engaged[i] || em[i] != engaged[i]) { ++skipped; continue; }  // wrap switch inside the step
+        const double fd = -(Lp[i] - Lm[i]) / (2 * h);
+        worst = std::max(worst, std::fabs(fd - R(i, j)));
+        ++checked;
+        INFO(arm->muscle(i).name << " dof " << j);
+        CHECK(R(i, j) == Approx(fd).margin(2e-6));
+      }
+    }
+  }
+  std::printf("holzbaur2005: moment arm vs -dL/dq: %d checked, %d skipped (switch), worst %.2e m\n", checked, skipped, worst);
+  CHECK(checked > 3000);
+}
+
+TEST_CASE("holzbaur2005_moment_arm_derivatives_match_fd", "[holzbaur2005][derivatives]") {
+  const auto arm = arm16();
+  auto data = fesarm::make_holzbaur_data(*arm);
+  const double h = 1e-6;
+  for (const Eigen::VectorXd& q : postures(6, 11)) {
+    const auto dR = fesarm::moment_arm_derivatives(*arm, data, q);
+    fesarm::compute_muscle_geometry(*arm, data, q);
+    const auto engaged = data.wraps_engaged;
+    for (int k = 0; k < 5; ++k) {
+      Eigen::VectorXd qp = q, qm = q;
+      qp[k] += h; qm[k] -= h;
+      fesarm::compute_muscle_geometry(*arm, data, qp);
+      const Eigen::MatrixXd Rp = data.moment_arm_m; const auto ep = data.wraps_engaged;
+      fesarm::compute_muscle_geometry(*arm, data, qm);
+      const Eigen::MatrixXd Rm = data.moment_arm_m; const auto em = data.wraps_engaged;
+      for (int i = 0; i < arm->num_muscles(); ++i) {
+        if (ep[i] != engaged[i] || em[i] != engaged[i]) continue;
+        for (int j = 0; j < 5; ++j) {
+          INFO(arm->muscle(i).name << " dr_" << j << "/dq_" << k);
+          CHECK(dR[k](i, j) == Approx((Rp(i, j) - Rm(i, j)) / (2 * h)).margin(1e-5));
+        }
+      }
+    }
+  }
+}
+
+TEST_CASE("holzbaur2005_gravity_is_minus_dV_dq", "[holzbaur2005][statics]") {
+  const auto arm = arm16();
+  auto data = fesarm::make_holzbaur_data(*arm);
+  const double h = 1e-6;
+  for (const Eigen::VectorXd& q : postures(10, 3)) {
+    const auto g = fesarm::gravity_torque_Nm(*arm, data, q);
+    const auto dg = fesarm::gravity_torque_derivative(*arm, data, q);
+    for (int j = 0; j < 5; ++j) {
+      Eigen::VectorXd qp = q, qm = q;
+      qp[j] += h; qm[j] -= h;
+      const double fd = -(fesarm::potential_energy_J(*arm, data, qp) - fesarm::potential_energy_J(*arm, data, qm)) / (2 * h);
+      CHECK(g[j] == Approx(fd).margin(1e-6));
+      const auto gp = fesarm::gravity_torque_Nm(*arm, data, qp), gm = fesarm::gravity_torque_Nm(*arm, data, qm);
+      for (int i = 0; i < 5; ++i) CHECK(dg(i, j) == Approx((gp[i] - gm[i]) / (2 * h)).margin(1e-5));
+    }
+  }
+  // Arm hanging (q = 0): shoulder-elevation torque small, elbow flexed 90 deg: gravity extends the elbow.
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(5);
+  q[3] = M_PI / 2;
+  const auto g = fesarm::gravity_torque_Nm(*arm, data, q);
+  CHECK(g[3] < -0.5);  // N m: forearm + hand weight x lever arm
+}
+
+TEST_CASE("holzbaur2005_jacobian_matches_fd", "[holzbaur2005][statics]") {
+  const auto arm = arm16();
+  auto data = fesarm::make_holzbaur_data(*arm);
+  const double h = 1e-6;
+  for (const Eigen::VectorXd& q : postures(10, 5)) {
+    const auto J = fesarm::endpoint_jacobian(*arm, data, q);
+    const auto dJ = fesarm::endpoint_jacobian_derivative(*arm, data, q);
+    const auto Jn = fesarm::palm_normal_jacobian(*arm, data, q);
+    CHECK(fesarm::palm_normal(*arm, data, q).norm() == Approx(1.0));
+    for (int j = 0; j < 5; ++j) {
+      Eigen::VectorXd qp = q, qm = q;
+      qp[j] += h; qm[j] -= h;
+      const Eigen::Vector3d fd = (fesarm::endpoint_position_m(*arm, data, qp) - fesarm::endpoint_position_m(*arm, data, qm)) / (2 * h);
+      const Eigen::Vector3d fdn = (fesarm::palm_normal(*arm, data, qp) - fesarm::palm_normal(*arm, data, qm)) / (2 * h);
+      const auto Jp = fesarm::endpoint_jacobian(*arm, data, qp), Jm = fesarm::endpoint_jacobian(*arm, data, qm);
+      for (int i = 0; i < 3; ++i) {
+        CHECK(J(i, j) == Approx(fd[i]).margin(1e-7));
+        CHECK(Jn(i, j) == Approx(fdn[i]).margin(1e-6));
+        for (int c = 0; c < 5; ++c) CHECK(dJ[j](i, c) == Approx((Jp(i, c) - Jm(i, c)) / (2 * h)).margin(1e-6));
+      }
+    }
+    CHECK(std::fabs(J(0, 4)) + std::fabs(J(1, 4)) + std::fabs(J(2, 4)) < 1e-12);  // E on the pro/sup axis
+  }
+}
+
+TEST_CASE("holzbaur2005_lengths_continuous_across_wrap_engagement", "[holzbaur2005][wrap]") {
+  const auto arm = arm16();
+  auto data = fesarm::make_holzbaur_data(*arm);
+  // Sweep each coordinate finely; wherever a muscle's set of engaged wraps
+  // changes between neighbours, bisect the switch down to 1e-9 rad and check
+  // the length jump there.
+  int switches = 0, legacy = 0;
+  double worst_jump = 0.0;
+  std::string worst;
+  const double lo[5] = {-1.5, 0.05, -1.5, 0.05, -1.5}, hi[5] = {2.2, 2.3, 0.3, 2.2, 1.5};
+  for (int j = 0; j < 5; ++j) {
+    Eigen::VectorXd q(5);
+    q << 0.3, 0.8, -0.4, 1.2, 0.2;
+    const int n = 400;
+    std::vector<Eigen::VectorXd> L;
+    std::vector<std::vector<unsigned>> E;
+    for (int s = 0; s <= n; ++s) {
+      q[j] = lo[j] + (hi[j] - lo[j]) * s / n;
+      L.push_back(fesarm::muscle_lengths_m(*arm, data, q));
+      E.push_back(data.wraps_engaged);
+    }
+    for (int s = 0; s < n; ++s) {
+      for (int i = 0; i < arm->num_muscles(); ++i) {
+        if (E[s][i] == E[s + 1][i]) continue;
+        double a = lo[j] + (hi[j] - lo[j]) * s / n, b = lo[j] + (hi[j] - lo[j]) * (s + 1) / n;
+        const unsigned ea = E[s][i];
+        for (int it = 0; it < 40; ++it) {
+          const double m = 0.5 * (a + b);
+          q[j] = m;
+          fesarm::muscle_lengths_m(*arm, data, q);
+          if (data.wraps_engaged[i] == ea) a = m; else b = m;
+        }
+        q[j] = a; const double La = fesarm::muscle_lengths_m(*arm, data, q)[i];
+        q[j] = b; const double Lb = fesarm::muscle_lengths_m(*arm, data, q)[i];
+        ++switches;
+        // Which wraps switched: quadrant-constrained ones may engage without
+        // the segment touching the surface (OpenSim's "potential wrap"), a
+        // legacy jump reported here; unconstrained engagement must be continuous.
+        const unsigned changed = ea ^ data.wraps_engaged[i];
+        bool constrained = false;
+        const auto& mu = arm->osim().muscles[arm->muscle(i).osim_index];
+        for (std::size_t w = 0; w < mu.wraps.size(); ++w)
+          if ((changed & (1u << w)) && arm->osim().wrap_objects[mu.wraps[w].wrap_object].wrap_sign != 0 &&
+              arm->osim().wrap_objects[mu.wraps[w].wrap_object].type == fesarm::OsimWrapObject::Type::Cylinder)
+            constrained = true;
+        if (constrained) {
+          std::printf("holzbaur2005: constrained-cylinder switch %s dof %d at %.6f: length jump %.3g m\n",
+                      arm->muscle(i).name.c_str(), j, a, std::fabs(La - Lb));
+          ++legacy;
+          continue;
+        }
+        if (std::fabs(La - Lb) > worst_jump) {
+          worst_jump = std::fabs(La - Lb);
+          worst = arm->muscle(i).name + " dof " + std::to_string(j) + " at " + std::to_string(a);
+        }
+      }
+    }
+  }
+  std::printf("holzbaur2005: %d wrap switches on the sweeps, largest length jump %.3g m (%s)\n", switches, worst_jump, worst.c_str());
+  CHECK(switches > 0);
+  CHECK(worst_jump < 5e-4);  // OpenSim stops its wrap passes at a 0.5 mm length change
+}
+
+TEST_CASE("holzbaur2005_engine_model_drives_the_arm", "[holzbaur2005][engine]") {
+  const auto arm = arm16();
+  fesarm::MuscleRegistry reg;
+  fesarm::register_builtin_muscles(reg);
+  auto model = fesarm::build_model(fesarm::make_holzbaur2005_spec(arm, reg));
+  REQUIRE(model->nq() == 5);
+  REQUIRE(model->num_muscles() == 16);
+  fesarm::Data d = fesarm::make_data(*model);
+  Eigen::VectorXd q(5);
+  q << 0.3, 0.7, -0.3, 1.1, 0.4;
+  d.q = q;
+  d.u = Eigen::VectorXd::Zero(5);
+  fesarm::compute_muscle_paths(*model, d);
+  auto hd = fesarm::make_holzbaur_data(*arm);
+  fesarm::compute_muscle_geometry(*arm, hd, q);
+  for (int i = 0; i < 16; ++i) {
+    CHECK(d.muscle_length_m[i] == Approx(hd.length_m[i]).epsilon(1e-12));
+    for (int j = 0; j < 5; ++j) CHECK(d.moment_arm_m(i, j) == Approx(hd.moment_arm_m(i, j)).margin(1e-12));
+  }
+  // Simbody's gravity generalized force equals -dV/dq.
+  S::State s = model->default_state();
+  for (int i = 0; i < 5; ++i) s.updQ()[i] = q[i];
+  model->system().realize(s, S::Stage::Dynamics);
+  const auto g = fesarm::gravity_torque_Nm(*arm, hd, q);
+  // Gravity applied through the force subsystem: compare via the rigid-body forces.
+  const S::Vector_<S::SpatialVec>& Fb = model->system().getRigidBodyForces(s, S::Stage::Dynamics);
+  S::Vector tau;
+  model->matter().multiplyBySystemJacobianTranspose(s, Fb, tau);
+  for (int j = 0; j < 5; ++j) CHECK(tau[j] == Approx(g[j]).margin(1e-9));
+}
