@@ -13,8 +13,13 @@ target_compile_definitions(fesarm_studies PRIVATE FESARM_SOURCE_DIR="${PROJECT_S
 target_link_libraries(fesarm_studies PUBLIC fesarm::optimisation fesarm::arm_models fesarm::engine)
 add_library(fesarm::studies ALIAS fesarm_studies)
 
+# `fesarm inspect` (Holzbaur 2005 arm geometry and statics).
+add_library(fesarm_inspect STATIC inspect_command.cpp)
+target_include_directories(fesarm_inspect PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(fesarm_inspect PUBLIC fesarm::holzbaur2005 fesarm::engine)
+
 add_executable(fesarm fesarm_main.cpp)
-target_link_libraries(fesarm PRIVATE fesarm::studies CLI11::CLI11)
+target_link_libraries(fesarm PRIVATE fesarm::studies fesarm_inspect CLI11::CLI11)
 
 # Further studies add their own subdirectory (library + executable).
 foreach(sub freeman_ilc liao)

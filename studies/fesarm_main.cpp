@@ -1,6 +1,7 @@
 // fesarm command-line entry point. Subcommands:
 //   simulate CONFIG --out DIR [--set key=value]...      one planar reaching movement
 //   jagodnik2010 CONFIG --out DIR [--set key=value]...  the Jagodnik 2010 study
+//   inspect [CONFIG] [--q a,b,c,d,e]... [--deg] [--format csv|json]  Holzbaur arm geometry
 #include <cstdio>
 #include <exception>
 
@@ -9,6 +10,7 @@
 #include "engine/config_reader.h"
 #include "engine/integrator.h"
 #include "optimisation/checkpoint.h"
+#include "studies/inspect_command.h"
 #include "studies/jagodnik2010/study.h"
 #include "studies/simulate_command.h"
 
@@ -33,12 +35,24 @@ int main(int argc, char** argv) {
   jag->add_option("--out", study_out, "output directory (checkpoints live here)")->capture_default_str();
   jag->add_option("--set", study_sets, "override a config key, e.g. --set study.threads=1");
 
+  std::string inspect_config, inspect_format = "csv";
+  std::vector<std::string> inspect_q, inspect_sets;
+  bool inspect_deg = false;
+  CLI::App* insp = app.add_subcommand(
+      "inspect", "Holzbaur 2005 arm: muscle lengths, moment arms, gravity torques, endpoint, Jacobian");
+  insp->add_option("config", inspect_config, "TOML config with [arm] and [postures] (optional)");
+  insp->add_option("--q", inspect_q, "posture: 5 comma-separated angles (rad, or deg with --deg)");
+  insp->add_flag("--deg", inspect_deg, "--q angles in degrees");
+  insp->add_option("--format", inspect_format, "csv or json")->capture_default_str();
+  insp->add_option("--set", inspect_sets, "override a config key");
+
   CLI11_PARSE(app, argc, argv);
   std::string command_line;
   for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
   try {
     if (*sim) return fesarm::run_simulate(config, out, sets, quiet);
     if (*jag) return fesarm::run_jagodnik2010_study(study_config, study_out, study_sets, command_line);
+    if (*insp) return fesarm::run_inspect(inspect_config, inspect_q, inspect_deg, inspect_format, inspect_sets);
   } catch (const fesarm::CheckpointError& e) {
     std::fprintf(stderr, "fesarm: checkpoint error: %s\n", e.what());
     return 2;

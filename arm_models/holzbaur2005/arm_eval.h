@@ -34,19 +34,24 @@ template <class T>
 Xform<T> joint_transform(const OsimJoint& j, const std::vector<T>& coord, const std::vector<OsimFunction>& fns) {
   Xform<T> X;
   if (j.type != "CustomJoint") return X;
-  T t[6];
+  bool first = true;
   for (int k = 0; k < 6; ++k) {
     const OsimTransformAxis& a = j.axes[k];
+    T t;
     if (a.function >= 0) {
       const OsimFunction& f = fns[static_cast<std::size_t>(a.function)];
-      t[k] = a.coordinate >= 0 ? f(coord[static_cast<std::size_t>(a.coordinate)]) : f(T(0.0));
+      if (f.kind == OsimFunction::Kind::Constant && f.constant == 0.0) continue;  // no motion on this axis
+      t = a.coordinate >= 0 ? f(coord[static_cast<std::size_t>(a.coordinate)]) : f(T(0.0));
     } else {
-      t[k] = coord[static_cast<std::size_t>(a.coordinate)];  // identity of the coordinate
+      t = coord[static_cast<std::size_t>(a.coordinate)];  // identity of the coordinate
+    }
+    if (k < 3) {
+      if (first) { X.R = axis_rotation(a.axis, t); first = false; }
+      else X.R = X.R * axis_rotation(a.axis, t);
+    } else {
+      for (int i = 0; i < 3; ++i) X.p[i] = X.p[i] + t * a.axis[i];
     }
   }
-  X.R = axis_rotation(j.axes[0].axis, t[0]) * axis_rotation(j.axes[1].axis, t[1]) * axis_rotation(j.axes[2].axis, t[2]);
-  for (int i = 0; i < 3; ++i)
-    X.p[i] = t[3] * j.axes[3].axis[i] + t[4] * j.axes[4].axis[i] + t[5] * j.axes[5].axis[i];
   return X;
 }
 
