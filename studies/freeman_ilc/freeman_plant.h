@@ -1,0 +1,50 @@
+#pragma once
+// The full nonlinear plant of a trial as an OdeProblem in the minimal
+// coordinates (the constraint holds by construction, see
+// freeman_simbody_arm.h): y = [ϑu, ϑf, ϑ̇u, ϑ̇f | triceps states (g, ġ)].
+// Per evaluation: Simbody constrained dynamics with the triceps torque T_β
+// on the elbow, the robot's generalized forces (impedance controller), joint
+// friction and an optional disturbance torque on ϑf; the robot's added
+// inertia K_Mq (eq. 12) is rendered implicitly: (B + K_M) q̈ = B q̈₀.
+#include <functional>
+
+#include <Eigen/Core>
+
+#include "arm_models/freeman/freeman_simbody_arm.h"
+#include "engine/integrator.h"
+#include "muscles/freeman_triceps.h"
+#include "studies/freeman_ilc/impedance_assistance.h"
+#include "studies/freeman_ilc/linearising_pd.h"
+
+namespace fesarm {
+
+struct PlantOptions {
+  JointFrictionModel shoulder_friction, elbow_friction;
+  double strength_scale = 1.0;  // × active triceps torque (fatigue study)
+  std::function<double(double)> disturbance_Nm;  // on ϑf; empty = none
+};
+
+struct PlantOutputs {
+  double excitation = 0, T_beta_Nm = 0, w_Nm = 0;
+  Eigen::Vector2d robot_tau_Nm = Eigen::Vector2d::Zero();
+};
+
+class FreemanPlant final : public OdeProblem {
+ public:
+  FreemanPlant(const FreemanSimbodyArm& arm, const FreemanTricepsMuscle& triceps, const PlantOptions& options,
+               const LinearisingPD& fes, const ImpedanceAssistance& robot);
+  int size() const override { return 6; }
+  int rhs(double t, const double* y, double* ydot) override;
+  PlantOutputs outputs(double t, const double* y);
+
+ private:
+  const FreemanSimbodyArm& arm_;
+  const FreemanTricepsMuscle& triceps_;
+  PlantOptions opt_;
+  const LinearisingPD& fes_;
+  const ImpedanceAssistance& robot_;
+  S::State state_;
+  Eigen::VectorXd q_, u_, excitation_, tau_;
+};
+
+}  // namespace fesarm

@@ -1,0 +1,49 @@
+#pragma once
+// The ILC loop over trials with a checkpoint after every trial:
+//   adjoint (eq. 22):   v_{k+1} = v_k + β P* e_k   (P* by time reversal)
+//   norm-optimal:       v_{k+1} = v_k + (G^T G + w I)^{-1} G^T e_k
+// The checkpoint (text, exact doubles, written with write_file_atomically)
+// holds the next trial's index, its input and the history of norms; a run
+// resumed from it continues bit-identically.
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "studies/freeman_ilc/ilc_trial.h"
+#include "studies/freeman_ilc/linear_design.h"
+
+namespace fesarm {
+
+struct IlcCheckpoint {
+  int next_trial = 0;
+  Eigen::VectorXd v;
+  std::vector<double> rms_hand_error_mm, rms_thf_error_deg;
+};
+std::string to_text(const IlcCheckpoint& c);
+// Throws std::runtime_error naming `source` if the text is malformed.
+IlcCheckpoint checkpoint_from_text(const std::string& text, const std::string& source);
+
+// One ILC update given the design model (algorithm from settings).
+class IlcUpdate {
+ public:
+  IlcUpdate(const DiscreteModel& model, const IlcSettings& settings, int N);
+  Eigen::VectorXd next(const Eigen::VectorXd& v, const Eigen::VectorXd& e) const;
+
+ private:
+  DiscreteModel model_;
+  IlcSettings settings_;
+  Eigen::MatrixXd G_, H_;  // norm-optimal only: G and (G^T G + w I)^{-1} G^T
+};
+
+struct IlcRunOptions {
+  std::string out_dir;        // trial CSVs, norms.csv, checkpoint.txt
+  bool resume = true;         // continue from out_dir/checkpoint.txt if present
+  int stop_after_trials = -1; // for tests: stop (as if killed) after this many trials of this run
+  bool write_trials = true;
+};
+
+// Runs trials until settings.trials; returns the final checkpoint.
+IlcCheckpoint run_ilc(const FreemanContext& ctx, const DiscreteModel& design, const IlcRunOptions& options);
+
+}  // namespace fesarm

@@ -1,0 +1,42 @@
+#pragma once
+// One trial on the full nonlinear Simbody plant: start at rest at q*(0)
+// (the robot has moved the arm there), triceps relaxed, then the
+// linearising PD with input v(t) and the robot's assistance for
+// wait_s + move_s seconds. Samples on the ILC grid t_0..t_N.
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "arm_models/freeman/freeman_simbody_arm.h"
+#include "studies/freeman_ilc/freeman_study.h"
+
+namespace fesarm {
+
+// Objects built once per study from a FreemanStudy (immutable).
+struct FreemanContext {
+  explicit FreemanContext(const FreemanStudy& s);
+  const FreemanStudy& study;
+  FreemanSimbodyArm arm;
+  std::unique_ptr<FreemanTricepsMuscle> triceps;
+  Reference reference;
+  ImpedanceAssistance robot;
+  ClosedLoopModel feedback;  // Z-N PD designed for the matched ratio
+};
+
+struct TrialResult {
+  int trial = 0;
+  Eigen::VectorXd t_s, thu, thf, v, excitation, T_beta_Nm, w_Nm, hand_error_mm;  // N + 1 samples
+  Eigen::VectorXd e_rad;          // ϑf* - ϑf (measured, with noise if any) at t_1..t_N
+  double rms_hand_error_mm = 0;   // the l2 error norm reported (RMS over t_1..t_N)
+  double rms_thf_error_deg = 0;
+  double l2_thf_error_rad = 0;    // ||e|| of the lifted vector
+  long integrator_steps = 0;
+};
+
+// v: N samples (v_0..v_{N-1}). trial: index (seeds noise, disturbance, fatigue).
+TrialResult run_trial(const FreemanContext& ctx, const Eigen::VectorXd& v, int trial);
+
+std::string trial_csv(const TrialResult& r, const Reference& ref);
+
+}  // namespace fesarm

@@ -1,0 +1,55 @@
+#pragma once
+// Robotic assistance of Freeman et al. sec. 3.1 and 4, eq. (8)-(17): an
+// impedance controller at the hand Q that, through eq. (11)-(12), imposes
+//   shoulder: K_K1 (ϑ̂u - ϑu) - K_B1 ϑ̇u - K_M1 ϑ̈u
+//   elbow:               - K_B2 ϑ̇f - K_M2 ϑ̈f          (eq. 13)
+// with ϑ̂u = Ψ(ϑ̂f), ϑ̂f where the line along the forearm through x meets the
+// reference (x̂ = Ω(x, Ψ), eq. (14)-(17), Fig. 3). The force at the hand is
+// f = J^{-T} τ_q (eq. 11, 15); the controller outputs the generalized force
+// J^T f. The inertia terms need ϑ̈: they are rendered by the plant, which
+// adds virtual_inertia() to the arm's inertia (ideal impedance rendering).
+#include <string>
+
+#include <Eigen/Core>
+
+#include "arm_models/freeman/freeman_arm_parameters.h"
+#include "engine/controller.h"
+#include "studies/freeman_ilc/reference_trajectory.h"
+
+namespace fesarm {
+
+struct AssistanceGains {
+  double K_K1_Nm_per_rad = 500.0;   // shoulder stiffness (*choice*)
+  double K_B1_Nms_per_rad = 40.0;   // shoulder damping (*choice*)
+  double K_M1_Nms2_per_rad = 0.1;   // shoulder added inertia (*choice*)
+  double K_B2_Nms_per_rad = 8.0;    // elbow damping (paper)
+  double K_M2_Nms2_per_rad = 0.29;  // elbow added inertia (paper)
+  // Shoulder target: "psi" ϑ̂u = Ψ(ϑf) (the relation eq. (18) assumes), or
+  // "intersection" ϑ̂u = Ψ(ϑ̂f) with x̂ = Ω(x, Ψ) (eq. 14-17). The latter is
+  // unstable near the ends of a half ellipse (docs/freeman_ilc.md).
+  std::string shoulder_target = "psi";
+};
+
+class ImpedanceAssistance final : public Controller {
+ public:
+  ImpedanceAssistance(const FreemanArmParameters& arm, const Reference& ref, const AssistanceGains& g);
+  void compute(const ControllerInput& in, ControllerOutput& out) const override;
+
+  // q̂ = k^{-1}(x̂): x̂ is where the line along the forearm through the hand
+  // meets the reference curve (eq. 14-17, Fig. 3; the crossing nearest to
+  // the hand, within 5 cm); else the nearest curve point. The
+  // curve is searched along its arc, not through Ψ(ϑf), because Ψ' is
+  // unbounded at the ends of a half ellipse.
+  Eigen::Vector2d q_hat(const Eigen::Vector2d& q) const;
+  // Horizontal force applied to the hand (N), eq. (11) without the inertia terms.
+  Eigen::Vector2d hand_force_N(const Eigen::Vector2d& q, const Eigen::Vector2d& qdot) const;
+  Eigen::Matrix2d virtual_inertia() const;  // K_Mq = diag(K_M1, K_M2), eq. (12)
+  const AssistanceGains& gains() const { return g_; }
+
+ private:
+  FreemanArmParameters arm_;
+  const Reference& ref_;
+  AssistanceGains g_;
+};
+
+}  // namespace fesarm

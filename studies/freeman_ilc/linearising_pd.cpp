@@ -1,0 +1,51 @@
+#include "studies/freeman_ilc/linearising_pd.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "arm_models/freeman/freeman_closed_form.h"
+
+namespace fesarm {
+
+double JointFrictionModel::torque_Nm(double qdot) const {
+  return viscous_Nms_per_rad * qdot + coulomb_Nm * std::tanh(qdot / smoothing_radps);
+}
+
+LinearisingPD::LinearisingPD(const FreemanArmParameters& arm, const FreemanTricepsConstants& model,
+                             const JointFrictionModel& f2, double Kp, double Kd, std::vector<double> v,
+                             double Ts)
+    : arm_(arm), model_(model), f2_(f2), Kp_(Kp), Kd_(Kd), v_(std::move(v)), Ts_(Ts) {}
+
+double LinearisingPD::v_rad(double t) const {
+  const double s = std::max(t, 0.0) / Ts_;
+  const std::size_t i = std::min(static_cast<std::size_t>(s), v_.size() - 1);
+  if (i + 1 >= v_.size()) return v_.back();
+  const double w = s - static_cast<double>(i);
+  return v_[i] + w * (v_[i + 1] - v_[i]);
+}
+
+double LinearisingPD::vdot_radps(double t) const {
+  const double s = std::max(t, 0.0) / Ts_;
+  const std::size_t i = std::min(static_cast<std::size_t>(s), v_.size() - 1);
+  if (i + 1 >= v_.size()) return 0.0;
+  return (v_[i + 1] - v_[i]) / Ts_;
+}
+
+double LinearisingPD::w_Nm(double t, double thf, double thf_dot) const {
+  return Kp_ * (v_rad(t) - thf) + Kd_ * (vdot_radps(t) - thf_dot);  // C(s) = Kp + Kd s
+}
+
+void LinearisingPD::compute(const ControllerInput& in, ControllerOutput& out) const {
+  const double thf = in.q[1], thf_dot = in.u[1];
+  const double w = w_Nm(in.time_s, thf, thf_dot);
+  const double beta = freeman_beta_rad(arm_, thf), dbeta = freeman_dbeta_dthetaf(arm_, thf);
+  const double beta_dot = dbeta * thf_dot;
+  // g(ϑf) of eq. (20) with the velocity factor: β' F_a(β, β̇)
+  const double gain = dbeta * freeman_fa_angle(model_, beta) * freeman_fa_velocity(model_, beta_dot);
+  const double passive = freeman_fp_Nm(model_, beta, beta_dot) * dbeta;  // F_p mapped to ϑf
+  double torque = 0.0;
+  if (std::abs(gain) > 1e-9) torque = (f2_.torque_Nm(thf_dot) + w - passive) / gain;  // eq. (19)
+  out.excitation[0] = freeman_h_irc_inverse(model_, torque);
+}
+
+}  // namespace fesarm

@@ -1,0 +1,146 @@
+// fesarm_freeman CONFIG --out DIR [--set key=value]... [--fresh] [--design-only]
+// Freeman et al. ILC of FES reaching in simulation: design models (Fig. 9),
+// convergence criterion (Fig. 10), reference (Fig. 11), and ILC trials on the
+// nonlinear Simbody plant with every design model (Fig. 12-14 data).
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "engine/atomic_file.h"
+#include "studies/freeman_ilc/freeman_study.h"
+#include "studies/freeman_ilc/ilc_run.h"
+
+using namespace fesarm;
+
+namespace {
+
+std::string ratio_label(double r) {
+  char b[32];
+  std::snprintf(b, sizeof b, "r%.3g", r);
+  return b;
+}
+
+void write_design(const FreemanStudy& s, const std::string& out) {
+  std::ostringstream d, bode;
+  d.precision(8);
+  bode.precision(8);
+  d << "ratio_s,ultimate_gain,ultimate_period_s,Kp,Kd,bandwidth_Hz,peak_gain,"
+       "max_mismatch_criterion\n";
+  std::vector<ClosedLoopModel> models;
+  // eq. (23) with the design model in the adjoint and the matched model as
+  // the plant: max over ω of |1 - β P(e^{jωT}) Pd*(e^{jωT})| (< 1: monotone)
+  const DiscreteModel plant =
+      discretise_zoh(design_closed_loop(s.design, s.matched_ratio_s()), s.ilc.sample_time_s);
+  for (double r : s.ilc.design_ratios) {
+    models.push_back(design_closed_loop(s.design, r));
+    const ClosedLoopModel& m = models.back();
+    const DiscreteModel dm = discretise_zoh(m, s.ilc.sample_time_s);
+    double worst = 0.0;
+    for (int i = 1; i <= 2000; ++i) {
+      const double w = M_PI / s.ilc.sample_time_s * i / 2000.0;
+      worst = std::max(worst, std::abs(1.0 - s.ilc.beta * evaluate(plant, w) * std::conj(evaluate(dm, w))));
+    }
+    d << r << ',' << m.ultimate_gain << ',' << m.ultimate_period_s << ',' << m.Kp << ',' << m.Kd << ','
+      << m.bandwidth_Hz << ',' << m.peak_gain << ',' << worst << '\n';
+  }
+  write_file_atomically(out + "/design.csv", d.str());
+  bode << "f_Hz";
+  for (double r : s.ilc.design_ratios) bode << ",mag_dB_" << ratio_label(r) << ",phase_deg_" << ratio_label(r);
+  bode << '\n';
+  for (int i = 0; i <= 400; ++i) {
+    const double f = 0.01 * std::pow(1000.0, i / 400.0);
+    bode << f;
+    for (const ClosedLoopModel& m : models) {
+      const std::complex<double> P = evaluate(m, {0.0, 2 * M_PI * f});
+      bode << ',' << 20 * std::log10(std::abs(P)) << ',' << std::arg(P) * 180 / M_PI;
+    }
+    bode << '\n';
+  }
+  write_file_atomically(out + "/bode.csv", bode.str());
+  // eq. (23) for the matched model
+  const DiscreteModel dm = discretise_zoh(design_closed_loop(s.design, s.matched_ratio_s()), s.ilc.sample_time_s);
+  std::ostringstream c;
+  c.precision(8);
+  c << "f_Hz";
+  for (double b : s.ilc.criterion_betas) c << ",beta_" << b;
+  c << '\n';
+  const double nyq = 0.5 / s.ilc.sample_time_s;
+  for (int i = 0; i <= 500; ++i) {
+    const double f = 0.001 * std::pow(nyq / 0.001, i / 500.0);
+    c << f;
+    for (double b : s.ilc.criterion_betas) c << ',' << convergence_criterion(dm, b, 2 * M_PI * f);
+    c << '\n';
+  }
+  write_file_atomically(out + "/criterion.csv", c.str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Freeman et al. iterative learning control of FES reaching (simulation)"};
+  std::string config_path, out_dir;
+  std::vector<std::string> sets;
+  bool fresh = false, design_only = false;
+  app.add_option("config", config_path, "TOML config (e.g. configs/freeman_ilc.toml)")->required();
+  app.add_option("--out", out_dir, "output directory")->required();
+  app.add_option("--set", sets, "override: section.key=value (TOML value)");
+  app.add_flag("--fresh", fresh, "ignore existing checkpoints");
+  app.add_flag("--design-only", design_only, "design models, criterion and reference only");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    const Config config = Config::from_file(config_path, sets);
+    const FreemanStudy s = read_freeman_study(config);
+    namespace fs = std::filesystem;
+    fs::create_directories(out_dir);
+    {
+      std::ostringstream t;
+      t << "# effective configuration of fesarm_freeman (every default filled in)\n" << effective_config(s) << '\n';
+      write_file_atomically(out_dir + "/effective_config.toml", t.str());
+    }
+    write_design(s, out_dir);
+    const FreemanContext ctx(s);
+    {
+      std::ostringstream r;
+      r.precision(10);
+      r << "time_s,x_m,y_m,thu_rad,thf_rad,beta_rad\n";
+      for (int k = 0; k <= ctx.reference.N; ++k)
+        r << ctx.reference.t_s[k] << ',' << ctx.reference.x(k, 0) << ',' << ctx.reference.x(k, 1) << ','
+          << ctx.reference.q(k, 0) << ',' << ctx.reference.q(k, 1) << ','
+          << std::acos(-std::cos(ctx.reference.q(k, 1)) * std::cos(s.arm.gamma_rad)) << '\n';
+      write_file_atomically(out_dir + "/reference.csv", r.str());
+    }
+    std::cout << "matched ratio (b3 + K_M2)/K_B2 = " << s.matched_ratio_s() << " s; feedback Kp = "
+              << ctx.feedback.Kp << " N m/rad, Kd = " << ctx.feedback.Kd << " N m s/rad, bandwidth "
+              << ctx.feedback.bandwidth_Hz << " Hz\n";
+    if (design_only) return 0;
+    std::ostringstream summary;
+    summary << "design_ratio_s,bandwidth_Hz";
+    for (int k = 1; k <= s.ilc.trials; ++k) summary << ",trial_" << k << "_mm";
+    summary << '\n';
+    for (double r : s.ilc.design_ratios) {
+      const ClosedLoopModel m = design_closed_loop(s.design, r);
+      const DiscreteModel dm = discretise_zoh(m, s.ilc.sample_time_s);
+      IlcRunOptions o;
+      o.out_dir = out_dir + "/model_" + ratio_label(r);
+      o.resume = !fresh;
+      if (fresh && fs::exists(o.out_dir + "/checkpoint.txt")) fs::remove(o.out_dir + "/checkpoint.txt");
+      const IlcCheckpoint c = run_ilc(ctx, dm, o);
+      summary << r << ',' << m.bandwidth_Hz;
+      for (double e : c.rms_hand_error_mm) summary << ',' << e;
+      summary << '\n';
+      std::cout << "design " << ratio_label(r) << " (bandwidth " << m.bandwidth_Hz << " Hz): error norm (mm)";
+      for (double e : c.rms_hand_error_mm) std::printf(" %.2f", e);
+      std::cout << std::endl;
+    }
+    write_file_atomically(out_dir + "/summary.csv", summary.str());
+  } catch (const std::exception& e) {
+    std::cerr << "fesarm_freeman: " << e.what() << '\n';
+    return 1;
+  }
+  return 0;
+}

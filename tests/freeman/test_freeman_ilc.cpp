@@ -1,0 +1,214 @@
+// Design models, adjoint ILC (eq. 22-23), checkpoint/resume and config
+// errors of the Freeman study.
+#include <catch2/catch.hpp>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
+#include <filesystem>
+#include <unistd.h>
+#include <random>
+
+#include "engine/atomic_file.h"
+#include "studies/freeman_ilc/freeman_study.h"
+#include "studies/freeman_ilc/ilc_run.h"
+#include "studies/freeman_ilc/linear_design.h"
+
+using namespace fesarm;
+
+namespace {
+Eigen::VectorXd random_vector(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> d;
+  Eigen::VectorXd v(n);
+  for (int i = 0; i < n; ++i) v[i] = d(rng);
+  return v;
+}
+// A short trial (0.5 s wait + 1.5 s movement) for nonlinear-plant tests.
+const char* kShortConfig = R"(
+[reference]
+wait_s = 0.5
+move_s = 1.5
+[ilc]
+trials = 3
+sample_time_s = 0.02
+design_ratios = [0.07]
+[integrator]
+relative_tolerance = 1e-6
+absolute_tolerance = 1e-8
+)";
+std::string temp_dir(const std::string& name) {
+  const auto p = std::filesystem::temp_directory_path() / ("fesarm_freeman_test_" + name + "_" +
+                                                          std::to_string(::getpid()));
+  std::filesystem::remove_all(p);
+  return p.string();
+}
+}  // namespace
+
+TEST_CASE("Z-N design: ultimate gain is marginal, closed loops are stable, bandwidth falls with the ratio",
+          "[freeman][design]") {
+  DesignSettings d;
+  double prev_bw = 1e9;
+  for (double r : {0.03, 0.07, 0.4, 0.8, 1.5}) {
+    const ClosedLoopModel m = design_closed_loop(d, r);
+    const std::complex<double> L = m.ultimate_gain * freeman_G(d, r, {0.0, 2 * M_PI / m.ultimate_period_s});
+    CHECK(std::abs(L + 1.0) < 1e-6);  // on the stability limit
+    CHECK(m.Kp == Approx(0.8 * m.ultimate_gain));
+    CHECK(m.Kd == Approx(m.Kp * m.ultimate_period_s / 8));
+    CHECK(m.A.eigenvalues().real().maxCoeff() < 0.0);
+    CHECK(std::abs(evaluate(m, {0.0, 1e-6})) == Approx(1.0).epsilon(1e-6));  // unit DC gain (type 1)
+    CHECK(m.bandwidth_Hz < prev_bw);
+    prev_bw = m.bandwidth_Hz;
+    const DiscreteModel dm = discretise_zoh(m, 0.01);
+    CHECK(dm.Phi.eigenvalues().cwiseAbs().maxCoeff() < 1.0);
+    CHECK(std::abs(evaluate(dm, 2 * M_PI * 0.1)) == Approx(std::abs(evaluate(m, {0.0, 2 * M_PI * 0.1}))).epsilon(1e-3));
+  }
+}
+
+TEST_CASE("adjoint by time reversal is the transpose of the lifted plant: <Gu, e> = <u, G*e>", "[freeman][ilc]") {
+  const DiscreteModel m = discretise_zoh(design_closed_loop(DesignSettings{}, 0.07), 0.02);
+  const int N = 300;
+  const Eigen::MatrixXd G = lifted_matrix(m, N);
+  const Eigen::VectorXd u = random_vector(N, 1), e = random_vector(N, 2);
+  CHECK((simulate(m, u) - G * u).norm() < 1e-12 * (G * u).norm());
+  CHECK((adjoint(m, e) - G.transpose() * e).norm() < 1e-12 * (G.transpose() * e).norm());
+  const double lhs = simulate(m, u).dot(e), rhs = u.dot(adjoint(m, e));
+  CHECK(lhs == Approx(rhs).epsilon(1e-12));
+  // G is not symmetric: G*e is not G e (the check can tell the two apart)
+  CHECK((adjoint(m, e) - simulate(m, e)).norm() > 1e-3 * simulate(m, e).norm());
+}
+
+TEST_CASE("eq. (23): criterion < 1 up to Nyquist iff 0 < beta < 2 / max|P|^2", "[freeman][ilc]") {
+  const DiscreteModel m = discretise_zoh(design_closed_loop(DesignSettings{}, 0.07), 0.02);
+  double peak = 0, w_peak = 0;
+  const double nyq = M_PI / m.Ts_s;
+  for (int i = 1; i <= 4000; ++i) {
+    const double w = nyq * i / 4000;
+    const double g = std::abs(evaluate(m, w));
+    if (g > peak) {
+      peak = g;
+      w_peak = w;
+    }
+  }
+  const double beta_max = 2.0 / (peak * peak);
+  for (double beta : {0.2, 0.5, 0.95 * beta_max}) {
+    double worst = 0;
+    for (int i = 1; i <= 4000; ++i) worst = std::max(worst, convergence_criterion(m, beta, nyq * i / 4000));
+    CHECK(worst < 1.0);
+  }
+  CHECK(convergence_criterion(m, 1.05 * beta_max, w_peak) > 1.0);
+  CHECK(convergence_criterion(m, 0.2, 1e-4) == Approx(0.8).epsilon(1e-4));  // |P| = 1 at DC
+  // Lifted counterpart: sigma_max(G) approaches the frequency-response peak
+  const Eigen::MatrixXd G = lifted_matrix(m, 400);
+  const double smax = Eigen::JacobiSVD<Eigen::MatrixXd>(G).singularValues()[0];
+  CHECK(smax <= peak * (1 + 1e-9));  // ||G|| <= H-infinity norm
+  CHECK(smax > 0.9 * peak);            // and approaches it as the horizon grows
+}
+
+TEST_CASE("adjoint ILC converges monotonically on a linear plant, matched and mismatched", "[freeman][ilc]") {
+  DesignSettings d;
+  const double Ts = 0.02;
+  const int N = 400;
+  const DiscreteModel plant = discretise_zoh(design_closed_loop(d, 0.07), Ts);
+  Eigen::VectorXd r(N);
+  for (int i = 0; i < N; ++i) r[i] = 1.0 - std::cos(M_PI * std::min(1.0, i / 300.0));  // smooth reach
+  for (double design_ratio : {0.07, 0.03, 0.4, 0.8, 1.5}) {
+    const DiscreteModel design = discretise_zoh(design_closed_loop(d, design_ratio), Ts);
+    IlcSettings s;
+    s.beta = 0.2;
+    const IlcUpdate update(design, s, N);
+    // e_{k+1} = (I - β G Gd^T) e_k: monotone for every e iff this norm <= 1
+    const Eigen::MatrixXd L = Eigen::MatrixXd::Identity(N, N) -
+                              s.beta * lifted_matrix(plant, N) * lifted_matrix(design, N).transpose();
+    const double rho = Eigen::JacobiSVD<Eigen::MatrixXd>(L).singularValues()[0];
+    if (design_ratio <= 0.07) CHECK(rho < 1.001);  // matched and the faster model
+    Eigen::VectorXd v = r;
+    double prev = (r - simulate(plant, v)).norm();
+    const double first = prev;
+    bool monotone = true;
+    for (int k = 0; k < 30; ++k) {
+      const Eigen::VectorXd e = r - simulate(plant, v);
+      if (e.norm() > prev * (1 + 1e-12)) monotone = false;
+      prev = e.norm();
+      v = update.next(v, e);
+    }
+    INFO("design ratio " << design_ratio << ", ||I - beta G Gd^T|| = " << rho);
+    if (rho < 1.001) {
+      CHECK(monotone);
+      CHECK(prev < 0.2 * first);
+    }
+  }
+  // norm-optimal converges faster than the adjoint law with beta = 0.2
+  IlcSettings no;
+  no.algorithm = "norm_optimal";
+  no.norm_optimal_weight = 0.1;
+  const IlcUpdate nopt(plant, no, N);
+  Eigen::VectorXd v = r;
+  for (int k = 0; k < 5; ++k) v = nopt.next(v, r - simulate(plant, v));
+  IlcSettings ad;
+  const IlcUpdate adj(plant, ad, N);
+  Eigen::VectorXd va = r;
+  for (int k = 0; k < 5; ++k) va = adj.next(va, r - simulate(plant, va));
+  CHECK((r - simulate(plant, v)).norm() < 0.5 * (r - simulate(plant, va)).norm());
+}
+
+TEST_CASE("checkpoint: text round trip, truncation detected", "[freeman][checkpoint]") {
+  IlcCheckpoint c;
+  c.next_trial = 2;
+  c.v = random_vector(7, 3);
+  c.rms_hand_error_mm = {1.0 / 3.0, 2.5};
+  c.rms_thf_error_deg = {0.1, 0.2};
+  const IlcCheckpoint d = checkpoint_from_text(to_text(c), "mem");
+  CHECK(d.next_trial == 2);
+  CHECK(d.v == c.v);  // exact doubles
+  CHECK(d.rms_hand_error_mm == c.rms_hand_error_mm);
+  const std::string t = to_text(c);
+  CHECK_THROWS_WITH(checkpoint_from_text(t.substr(0, t.size() - 6), "cut.txt"), Catch::Contains("cut.txt"));
+  CHECK_THROWS_AS(checkpoint_from_text("garbage", "g"), std::runtime_error);
+}
+
+TEST_CASE("nonlinear plant: ILC reduces the error; a resumed run is bit-identical", "[freeman][checkpoint][plant]") {
+  const FreemanStudy s = read_freeman_study(Config::from_string(kShortConfig, "short.toml"));
+  const FreemanContext ctx(s);
+  const DiscreteModel design = discretise_zoh(ctx.feedback, s.ilc.sample_time_s);
+  IlcRunOptions straight;
+  straight.out_dir = temp_dir("straight");
+  straight.resume = false;
+  const IlcCheckpoint a = run_ilc(ctx, design, straight);
+  REQUIRE(a.next_trial == 3);
+  CHECK(a.rms_hand_error_mm[1] < a.rms_hand_error_mm[0]);
+  CHECK(a.rms_hand_error_mm[2] < a.rms_hand_error_mm[1]);
+  CHECK(a.rms_thf_error_deg[2] < 0.9 * a.rms_thf_error_deg[0]);
+  IlcRunOptions part;
+  part.out_dir = temp_dir("resumed");
+  part.stop_after_trials = 2;  // "killed" after two trials
+  const IlcCheckpoint b1 = run_ilc(ctx, design, part);
+  CHECK(b1.next_trial == 2);
+  part.stop_after_trials = -1;
+  const IlcCheckpoint b = run_ilc(ctx, design, part);  // resumes from checkpoint.txt
+  CHECK(b.next_trial == 3);
+  CHECK(to_text(b) == to_text(a));
+  CHECK(read_file(part.out_dir + "/trial_03.csv") == read_file(straight.out_dir + "/trial_03.csv"));
+  std::filesystem::remove_all(straight.out_dir);
+  std::filesystem::remove_all(part.out_dir);
+}
+
+TEST_CASE("config errors name the file, the key and the value", "[freeman][config]") {
+  auto err = [](const std::string& text) {
+    try {
+      read_freeman_study(Config::from_string(text, "bad.toml"));
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  CHECK_THAT(err("[ilc]\nbeta = -0.2\n"), Catch::Contains("bad.toml") && Catch::Contains("ilc.beta") &&
+                                              Catch::Contains("-0.2"));
+  CHECK_THAT(err("[ilc]\nbetta = 0.2\n"), Catch::Contains("ilc.betta"));
+  CHECK_THAT(err("[ilc]\nalgorithm = \"newton\"\n"), Catch::Contains("ilc.algorithm") && Catch::Contains("newton"));
+  CHECK_THAT(err("[triceps]\nomega_n_radps = 0.0\n"), Catch::Contains("triceps.omega_n_radps"));
+  CHECK_THAT(err("[reference]\nstart_reach_fraction = 0.9\nend_reach_fraction = 0.5\n"),
+             Catch::Contains("reference.end_reach_fraction"));
+  CHECK_THAT(err("[robot]\nshoulder_target = \"elbow\"\n"), Catch::Contains("robot.shoulder_target"));
+  CHECK(err("[ilc]\nbeta = 0.3\n") == "no error");
+  CHECK_THAT(err("[ilc]\ntrials = 0\n"), Catch::Contains("ilc.trials"));
+}
