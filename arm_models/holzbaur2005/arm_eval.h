@@ -2,6 +2,7 @@
 // Templated evaluation of the arm's kinematics and muscle paths (scalar T =
 // double, Dual<double, 5> for first derivatives, Dual<Dual<double,5>,5> for
 // second derivatives). Internal to the holzbaur2005 library.
+#include <type_traits>
 #include <vector>
 
 #include "arm_models/holzbaur2005/holzbaur2005_arm.h"
@@ -55,12 +56,13 @@ Xform<T> joint_transform(const OsimJoint& j, const std::vector<T>& coord, const 
   return X;
 }
 
+// full = false: only the bodies and coordinates the muscle paths and statics need.
 template <class T>
-void eval_kinematics(const HolzbaurArm& arm, const T* q, Kinematics<T>& k) {
+void eval_kinematics(const HolzbaurArm& arm, const T* q, Kinematics<T>& k, bool full = false) {
   const auto& coords = arm.coords();
   const OsimModel& m = arm.osim();
   k.coord.resize(coords.size());
-  for (int ci : arm.coord_order()) {
+  for (int ci : arm.coord_order(full)) {
     const HolzbaurArm::Coord& c = coords[static_cast<std::size_t>(ci)];
     if (c.free >= 0) k.coord[ci] = q[c.free];
     else if (c.fn) k.coord[ci] = (*c.fn)(k.coord[static_cast<std::size_t>(c.indep)]);
@@ -68,8 +70,12 @@ void eval_kinematics(const HolzbaurArm& arm, const T* q, Kinematics<T>& k) {
   }
   k.X_TB.resize(m.bodies.size());
   k.X_TB[0] = Xform<T>();
-  for (int b : arm.body_order()) {
+  for (int b : arm.body_order(full)) {
     const OsimJoint& j = m.bodies[static_cast<std::size_t>(b)].joint;
+    if (arm.constant_joint(b)) {
+      k.X_TB[b] = compose(k.X_TB[static_cast<std::size_t>(j.parent)], arm.constant_X_PB(b));
+      continue;
+    }
     const Xform<T> X_TF = compose(k.X_TB[static_cast<std::size_t>(j.parent)], j.X_PF);
     k.X_TB[b] = compose(X_TF * joint_transform(j, k.coord, m.functions), arm.X_MB()[static_cast<std::size_t>(b)]);
   }
@@ -99,24 +105,52 @@ T segment_length(const std::vector<PathNode<T>>& path) {
 }
 
 template <class T>
-WrapHit<T> wrap_segment(const OsimWrapObject& wo, const Xform<T>& X_TW, const V3<T>& a_T, const V3<T>& b_T) {
-  const Xform<T> X_WT = X_TW.inverse();
-  const V3<T> p1 = X_WT * a_T, p2 = X_WT * b_T;
-  WrapHit<T> h;
+double segment_length_value(const std::vector<PathNode<T>>& path) {
+  double L = 0.0;
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const PathNode<T>& a = path[i - 1];
+    const PathNode<T>& b = path[i];
+    if (a.wrap >= 0 && a.wrap == b.wrap) L += fesarm::value_of(b.arc);
+    else L += norm(value_of(b.p_T) - value_of(a.p_T));
+  }
+  return L;
+}
+
+template <class T>
+WrapHit<T> wrap_in_frame(const OsimWrapObject& wo, const V3<T>& p1, const V3<T>& p2) {
   switch (wo.type) {
     case OsimWrapObject::Type::Sphere:
-      h = wrap_ellipsoid(p1, p2, V3<double>(wo.radius_m, wo.radius_m, wo.radius_m), wo.wrap_axis, wo.wrap_sign, true);
-      break;
+      return wrap_ellipsoid(p1, p2, V3<double>(wo.radius_m, wo.radius_m, wo.radius_m), wo.wrap_axis, wo.wrap_sign, true);
     case OsimWrapObject::Type::Ellipsoid:
-      h = wrap_ellipsoid(p1, p2, wo.dimensions_m, wo.wrap_axis, wo.wrap_sign, false);
-      break;
+      return wrap_ellipsoid(p1, p2, wo.dimensions_m, wo.wrap_axis, wo.wrap_sign, false);
     case OsimWrapObject::Type::Cylinder:
-      h = wrap_cylinder(p1, p2, wo.radius_m, wo.length_m, wo.wrap_axis, wo.wrap_sign);
-      break;
+      return wrap_cylinder(p1, p2, wo.radius_m, wo.length_m, wo.wrap_axis, wo.wrap_sign);
     case OsimWrapObject::Type::Torus:
-      h = wrap_torus(p1, p2, wo.outer_radius_m, wo.inner_radius_m, wo.wrap_axis, wo.wrap_sign);
-      break;
+      return wrap_torus(p1, p2, wo.outer_radius_m, wo.inner_radius_m, wo.wrap_axis, wo.wrap_sign);
   }
+  return WrapHit<T>{};
+}
+
+inline Xform<double> value_of(const Xform<double>& x) { return x; }
+template <class T>
+Xform<double> value_of(const Xform<T>& x) {
+  Xform<double> r;
+  for (int i = 0; i < 9; ++i) r.R.m[static_cast<std::size_t>(i)] = fesarm::value_of(x.R.m[static_cast<std::size_t>(i)]);
+  r.p = value_of(x.p);
+  return r;
+}
+
+// Wrap of the segment a-b (thorax frame). The decision (wrap or not) is made
+// on values first, so that segments that do not wrap cost no derivative work.
+template <class T>
+WrapHit<T> wrap_segment(const OsimWrapObject& wo, const Xform<T>& X_TW, const Xform<T>& X_WT,
+                        const Xform<double>& X_WT_value, const V3<T>& a_T, const V3<T>& b_T) {
+  WrapHit<T> h;
+  if (!std::is_same<T, double>::value) {
+    const WrapHit<double> hv = wrap_in_frame(wo, X_WT_value * value_of(a_T), X_WT_value * value_of(b_T));
+    if (hv.code != WrapCode::Wrapped && hv.code != WrapCode::Mandatory) { h.code = hv.code; return h; }
+  }
+  h = wrap_in_frame(wo, X_WT * a_T, X_WT * b_T);
   if (h.code == WrapCode::Wrapped || h.code == WrapCode::Mandatory) {
     h.r1 = X_TW * h.r1;
     h.r2 = X_TW * h.r2;
@@ -158,6 +192,14 @@ T muscle_length(const HolzbaurArm& arm, int muscle, const Kinematics<T>& k, unsi
     std::vector<int> order(static_cast<std::size_t>(nw));
     for (int i = 0; i < nw; ++i) order[i] = i;
     std::vector<WrapCode> result(static_cast<std::size_t>(nw), WrapCode::NoWrap);
+    std::vector<Xform<T>> X_TWs(static_cast<std::size_t>(nw)), X_WTs(static_cast<std::size_t>(nw));
+    std::vector<Xform<double>> X_WTv(static_cast<std::size_t>(nw));
+    for (int i = 0; i < nw; ++i) {
+      const OsimWrapObject& wo = m.wrap_objects[static_cast<std::size_t>(mu.wraps[static_cast<std::size_t>(i)].wrap_object)];
+      X_TWs[i] = compose(k.X_TB[static_cast<std::size_t>(wo.body)], wo.X_BW);
+      X_WTs[i] = X_TWs[i].inverse();
+      X_WTv[i] = value_of(X_WTs[i]);
+    }
     const int max_iter = nw < 2 ? 1 : 8;
     double last_length = 1e300;
     for (int kk = 0; kk < max_iter; ++kk) {
@@ -183,7 +225,9 @@ T muscle_length(const HolzbaurArm& arm, int muscle, const Kinematics<T>& k, unsi
           if (path[j].point == jr) end = static_cast<int>(j);
         }
         if (start < 0 || end < 0) break;
-        const Xform<T> X_TW = compose(k.X_TB[static_cast<std::size_t>(wo.body)], wo.X_BW);
+        const Xform<T>& X_TW = X_TWs[static_cast<std::size_t>(wi)];
+        const Xform<T>& X_WT = X_WTs[static_cast<std::size_t>(wi)];
+        const Xform<double>& X_WT_value = X_WTv[static_cast<std::size_t>(wi)];
         bool found = false;
         int best_at = -1;
         WrapHit<T> best;
@@ -193,11 +237,12 @@ T muscle_length(const HolzbaurArm& arm, int muscle, const Kinematics<T>& k, unsi
           const PathNode<T>& a = path[static_cast<std::size_t>(p1)];
           const PathNode<T>& b = path[static_cast<std::size_t>(p2)];
           if (a.wrap >= 0 && b.wrap >= 0 && a.wrap == b.wrap) continue;
-          WrapHit<T> h = wrap_segment(wo, X_TW, a.p_T, b.p_T);
+          WrapHit<T> h = wrap_segment(wo, X_TW, X_WT, X_WT_value, a.p_T, b.p_T);
           result[oi] = h.code;
           if (h.code == WrapCode::Mandatory) { best = h; best_at = p1; found = true; break; }
           if (h.code == WrapCode::Wrapped) {
-            const double change = value_of(norm(h.r1 - a.p_T) + h.arc_m + norm(b.p_T - h.r2) - norm(b.p_T - a.p_T));
+            const V3<double> av = value_of(a.p_T), bv = value_of(b.p_T);
+            const double change = norm(value_of(h.r1) - av) + value_of(h.arc_m) + norm(bv - value_of(h.r2)) - norm(bv - av);
             if (change < min_change) { min_change = change; best = h; best_at = p1; found = true; }
           }
         }
@@ -209,7 +254,7 @@ T muscle_length(const HolzbaurArm& arm, int muscle, const Kinematics<T>& k, unsi
           path.insert(path.begin() + best_at + 2, n2);
         }
       }
-      const double length = value_of(segment_length(path));
+      const double length = segment_length_value(path);
       if (std::fabs(length - last_length) < 0.0005) break;
       last_length = length;
       if (kk == 0 && nw > 1 && result[0] == WrapCode::NoWrap && result[1] == WrapCode::InsideRadius) {

@@ -17,12 +17,12 @@ void check(const Eigen::VectorXd& q) {
 }
 
 template <class T>
-holz::Kinematics<T> kinematics(const HolzbaurArm& arm, const Eigen::VectorXd& q) {
+holz::Kinematics<T> kinematics(const HolzbaurArm& arm, const Eigen::VectorXd& q, bool full = false) {
   check(q);
   T qs[kHolzbaurDofs];
   holz::seed(q.data(), qs);
   holz::Kinematics<T> k;
-  holz::eval_kinematics(arm, qs, k);
+  holz::eval_kinematics(arm, qs, k, full);
   return k;
 }
 
@@ -123,7 +123,7 @@ BodyPose body_pose(const HolzbaurArm& arm, const Eigen::VectorXd& q, const std::
   const auto& order = arm.body_order();
   if (b != 0 && std::find(order.begin(), order.end(), b) == order.end())
     throw std::invalid_argument("holzbaur2005: body '" + body + "' is not evaluated by this arm");
-  const auto k = kinematics<double>(arm, q);
+  const auto k = kinematics<double>(arm, q, true);
   BodyPose p;
   for (int i = 0; i < 3; ++i) {
     p.p_TB[i] = k.X_TB[static_cast<std::size_t>(b)].p[i];

@@ -146,11 +146,61 @@ std::shared_ptr<const HolzbaurArm> HolzbaurArm::load(const HolzbaurArmOptions& o
     for (const auto& w : mu.wraps) mark(m.wrap_objects[static_cast<std::size_t>(w.wrap_object)].body);
   }
   for (std::size_t b = 1; b < m.bodies.size(); ++b) if (needed[b]) a->body_order_.push_back(static_cast<int>(b));
+  // Constant joints (no dependence on q): X_PB precomputed below.
+  a->constant_joint_.assign(m.bodies.size(), 0);
+  a->X_PB_const_.assign(m.bodies.size(), Xform<double>());
+  for (std::size_t b = 1; b < m.bodies.size(); ++b) {
+    const OsimJoint& j = m.bodies[b].joint;
+    bool constant = true;
+    if (j.type == "CustomJoint")
+      for (const auto& ax : j.axes) if (ax.coordinate >= 0 && cdep[static_cast<std::size_t>(ax.coordinate)] != 0) constant = false;
+    a->constant_joint_[b] = constant ? 1 : 0;
+  }
+  {  // constant transforms from the full evaluation (constant flags still off)
+    std::vector<char> flags = a->constant_joint_;
+    a->constant_joint_.assign(m.bodies.size(), 0);
+    holz::Kinematics<double> kc;
+    const double qz[kHolzbaurDofs] = {0, 0, 0, 0, 0};
+    holz::eval_kinematics(*a, qz, kc, true);
+    for (int b : a->body_order_)
+      a->X_PB_const_[b] = kc.X_TB[static_cast<std::size_t>(m.bodies[b].joint.parent)].inverse() * kc.X_TB[b];
+    a->constant_joint_ = flags;
+  }
+  // Hot lists: bodies of muscle points and wraps, segments, endpoint (ulna),
+  // hand (capitate), with ancestors; coordinates of their moving joints and of
+  // conditional points, with their independents.
+  {
+    std::vector<char> hot(m.bodies.size(), 0);
+    std::function<void(int)> mark_hot = [&](int b) {
+      if (b <= 0 || hot[b]) return;
+      hot[b] = 1;
+      mark_hot(m.bodies[static_cast<std::size_t>(b)].joint.parent);
+    };
+    for (int b : {humerus, ulna, radius, capitate}) mark_hot(b);
+    std::vector<char> hot_c(m.coordinates.size(), 0);
+    std::function<void(int)> mark_c = [&](int c) {
+      if (c < 0 || hot_c[c]) return;
+      hot_c[c] = 1;
+      if (a->coords_[c].fn) mark_c(a->coords_[c].indep);
+    };
+    for (const auto& hm : a->muscles_) {
+      const OsimMuscle& mu = m.muscles[static_cast<std::size_t>(hm.osim_index)];
+      for (const auto& p : mu.points) { mark_hot(p.body); mark_c(p.condition_coordinate); }
+      for (const auto& w : mu.wraps) mark_hot(m.wrap_objects[static_cast<std::size_t>(w.wrap_object)].body);
+    }
+    for (int b : a->body_order_) {
+      if (!hot[b]) continue;
+      a->hot_body_order_.push_back(b);
+      if (a->constant_joint_[b]) continue;
+      for (const auto& ax : m.bodies[b].joint.axes) mark_c(ax.coordinate);
+    }
+    for (int c : a->coord_order_) if (hot_c[c]) a->hot_coord_order_.push_back(c);
+  }
 
   // Reference pose (q = 0) geometry.
   holz::Kinematics<double> k0;
   const double q0[kHolzbaurDofs] = {0, 0, 0, 0, 0};
-  holz::eval_kinematics(*a, q0, k0);
+  holz::eval_kinematics(*a, q0, k0, true);
   auto origin = [&](int b) { return k0.X_TB[static_cast<std::size_t>(b)].p; };
   auto in_body = [&](int b, const V3<double>& p_T) { return k0.X_TB[static_cast<std::size_t>(b)].inverse() * p_T; };
 
@@ -160,7 +210,7 @@ std::shared_ptr<const HolzbaurArm> HolzbaurArm::load(const HolzbaurArmOptions& o
     holz::Kinematics<holz::D1> kd;
     holz::D1 qd[kHolzbaurDofs];
     holz::seed(q0, qd);
-    holz::eval_kinematics(*a, qd, kd);
+    holz::eval_kinematics(*a, qd, kd, true);
     const auto& XU = kd.X_TB[static_cast<std::size_t>(ulna)];
     const auto& XR = kd.X_TB[static_cast<std::size_t>(radius)];
     // R_UR = R_TU^T R_TR; omega = vee(dR_UR/dq4 R_UR^T) at q = 0.

@@ -97,8 +97,13 @@ class HolzbaurArm {
     double fixed = 0.0;
   };
   const std::vector<Coord>& coords() const { return coords_; }
-  const std::vector<int>& coord_order() const { return coord_order_; }
-  const std::vector<int>& body_order() const { return body_order_; }  // bodies to evaluate, parent-first
+  // Coordinates / bodies to evaluate, dependencies first: every one needed by
+  // the arm (full) or only those the muscle paths and statics need (hot).
+  const std::vector<int>& coord_order(bool full = true) const { return full ? coord_order_ : hot_coord_order_; }
+  const std::vector<int>& body_order(bool full = true) const { return full ? body_order_ : hot_body_order_; }
+  // Joints whose transform does not depend on q: X_PB precomputed.
+  bool constant_joint(int body) const { return constant_joint_[static_cast<std::size_t>(body)] != 0; }
+  const holz::Xform<double>& constant_X_PB(int body) const { return X_PB_const_[static_cast<std::size_t>(body)]; }
   const std::vector<holz::Xform<double>>& X_MB() const { return X_MB_; }  // inverse of each joint's X_BM
   // Set of free coordinates (bit mask) each body's pose relative to the thorax depends on.
   const std::vector<unsigned>& body_dependence() const { return body_dep_; }
@@ -112,7 +117,9 @@ class HolzbaurArm {
   std::vector<HolzbaurMuscle> muscles_;
   std::vector<HolzbaurSegment> segments_;
   std::vector<Coord> coords_;
-  std::vector<int> coord_order_, body_order_;
+  std::vector<int> coord_order_, body_order_, hot_coord_order_, hot_body_order_;
+  std::vector<char> constant_joint_;
+  std::vector<holz::Xform<double>> X_PB_const_;
   std::vector<holz::Xform<double>> X_MB_;
   std::vector<unsigned> body_dep_;
   int endpoint_body_ = -1, hand_body_ = -1;
@@ -125,6 +132,7 @@ struct HolzbaurData {
   Eigen::VectorXd q;                 // last evaluated posture
   Eigen::VectorXd length_m;          // per muscle
   Eigen::MatrixXd moment_arm_m;      // muscles x 5, r = -dL/dq
+  Eigen::VectorXd gravity_torque_Nm; // -dV/dq (compute_muscle_geometry_and_gravity)
   // Per muscle: wrap objects engaged at the last evaluation (bit i = i-th PathWrap).
   std::vector<unsigned> wraps_engaged;
 };

@@ -16,12 +16,8 @@ void check(const Eigen::VectorXd& q) {
 }
 }  // namespace
 
-void compute_muscle_geometry(const HolzbaurArm& arm, HolzbaurData& data, const Eigen::VectorXd& q) {
-  check(q);
-  D1 qd[kHolzbaurDofs];
-  holz::seed(q.data(), qd);
-  holz::Kinematics<D1> k;
-  holz::eval_kinematics(arm, qd, k);
+namespace {
+void geometry_from(const HolzbaurArm& arm, HolzbaurData& data, const Eigen::VectorXd& q, const holz::Kinematics<D1>& k) {
   data.q = q;
   data.length_m.resize(arm.num_muscles());
   data.moment_arm_m.resize(arm.num_muscles(), kHolzbaurDofs);
@@ -31,6 +27,31 @@ void compute_muscle_geometry(const HolzbaurArm& arm, HolzbaurData& data, const E
     data.length_m[i] = L.v;
     for (int j = 0; j < kHolzbaurDofs; ++j) data.moment_arm_m(i, j) = -L.d[j];
   }
+}
+}  // namespace
+
+void compute_muscle_geometry(const HolzbaurArm& arm, HolzbaurData& data, const Eigen::VectorXd& q) {
+  check(q);
+  D1 qd[kHolzbaurDofs];
+  holz::seed(q.data(), qd);
+  holz::Kinematics<D1> k;
+  holz::eval_kinematics(arm, qd, k);
+  geometry_from(arm, data, q, k);
+}
+
+void compute_muscle_geometry_and_gravity(const HolzbaurArm& arm, HolzbaurData& data, const Eigen::VectorXd& q) {
+  check(q);
+  D1 qd[kHolzbaurDofs];
+  holz::seed(q.data(), qd);
+  holz::Kinematics<D1> k;
+  holz::eval_kinematics(arm, qd, k);
+  geometry_from(arm, data, q, k);
+  D1 V(0.0);
+  const double g = arm.options().gravity_mps2;
+  for (const HolzbaurSegment& s : arm.segments())
+    V = V + (s.mass_kg * g) * holz::apply(k.X_TB[static_cast<std::size_t>(s.body)], s.p_BCm)[1];
+  data.gravity_torque_Nm.resize(kHolzbaurDofs);
+  for (int j = 0; j < kHolzbaurDofs; ++j) data.gravity_torque_Nm[j] = -V.d[j];
 }
 
 Eigen::VectorXd muscle_lengths_m(const HolzbaurArm& arm, HolzbaurData& data, const Eigen::VectorXd& q) {

@@ -15,6 +15,10 @@ namespace fesarm {
 // and data.wraps_engaged. Exact derivatives (forward-mode AD).
 void compute_muscle_geometry(const HolzbaurArm& arm, HolzbaurData& data, const Eigen::VectorXd& q);
 
+// compute_muscle_geometry plus data.gravity_torque_Nm (= -dV/dq, as
+// gravity_torque_Nm() in arm_statics.h) from the same kinematics pass.
+void compute_muscle_geometry_and_gravity(const HolzbaurArm& arm, HolzbaurData& data, const Eigen::VectorXd& q);
+
 // Lengths only (no derivatives).
 Eigen::VectorXd muscle_lengths_m(const HolzbaurArm& arm, HolzbaurData& data, const Eigen::VectorXd& q);
 
