@@ -8,6 +8,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <stdlib.h>
+
 #include "engine/atomic_file.h"
 #include "engine/config_reader.h"
 #include "muscles/muscle_registry.h"
@@ -35,11 +37,13 @@ std::string read_error(const std::string& text, const std::vector<std::string>& 
   return "";
 }
 
+// A fresh directory per test (mkdtemp: unique across parallel ctest processes).
 struct TempDir {
   fs::path path;
   TempDir() {
-    path = fs::temp_directory_path() / ("fesarm_test_" + std::to_string(std::rand()));
-    fs::create_directories(path);
+    std::string tmpl = (fs::temp_directory_path() / "fesarm_test_XXXXXX").string();
+    if (!::mkdtemp(tmpl.data())) throw std::runtime_error("mkdtemp failed");
+    path = tmpl;
   }
   ~TempDir() { fs::remove_all(path); }
 };
@@ -124,7 +128,7 @@ TEST_CASE("config errors name the file, the key and the value", "[config][bad-in
   CHECK_THAT(e, Catch::Contains("bad.toml") && Catch::Contains("line 1") && Catch::Contains("malformed"));
 }
 
-TEST_CASE("--set overrides any key and its errors say so", "[config][bad-input]") {
+TEST_CASE("command-line overrides (--set) reach any key and their errors say so", "[config][bad-input]") {
   MuscleRegistry reg;
   register_builtin_muscles(reg);
   const Config c = Config::from_string(kGains, "ok.toml", {"task.duration_s=1.5", "integrator.method=ida"});

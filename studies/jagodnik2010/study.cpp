@@ -220,6 +220,45 @@ class Study {
   fs::path out_;
 };
 
+// Everything that changes the cost function, as TOML. A checkpointed run
+// may only be resumed with the same problem.
+std::string problem_definition(const Jagodnik2010StudyConfig& cfg, const MuscleRegistry& reg) {
+  std::ostringstream s;
+  s << "# the problem these checkpoints belong to; resuming requires the same\n"
+    << toml::table{{"arm", arm_table(cfg.arm)},
+                   {"muscle", muscle_table(cfg.arm, reg)},
+                   {"integrator", integrator_table(cfg.trial.simulation)},
+                   {"task", toml::table{{"duration_s", cfg.trial.simulation.duration_s},
+                                        {"initial_activation", cfg.trial.initial_activation},
+                                        {"success_band_deg", cfg.trial.success_band_deg}}},
+                   {"study", toml::table{{"effort_weight_per_N", cfg.effort_weight_per_N},
+                                         {"gain_bound", cfg.gain_bound},
+                                         {"optimiser", cfg.optimiser}}}}
+    << "\n";
+  return s.str();
+}
+
+// Throws ConfigError naming the first differing line.
+void require_same_problem(const fs::path& file, const std::string& now) {
+  if (!fs::exists(file)) {
+    write_file_atomically(file.string(), now);
+    return;
+  }
+  const std::string before = read_file(file.string());
+  if (before == now) return;
+  std::istringstream a(before), b(now);
+  std::string la, lb;
+  while (true) {
+    const bool ga = static_cast<bool>(std::getline(a, la)), gb = static_cast<bool>(std::getline(b, lb));
+    if (!ga && !gb) break;
+    if (!ga || !gb || la != lb)
+      throw ConfigError("output directory was made for a different problem (" + file.string() +
+                        "): it has '" + (ga ? la : std::string("<end>")) + "', this config gives '" +
+                        (gb ? lb : std::string("<end>")) +
+                        "'. Use another --out, or delete that directory to start afresh.");
+  }
+}
+
 }  // namespace
 
 int run_jagodnik2010_study(const std::string& config_path, const std::string& out_dir,
@@ -231,6 +270,7 @@ int run_jagodnik2010_study(const std::string& config_path, const std::string& ou
   const Jagodnik2010StudyConfig cfg = read_jagodnik2010_study_config(config, registry);
   const fs::path out(out_dir);
   fs::create_directories(out);
+  require_same_problem(out / "problem.toml", problem_definition(cfg, registry));
   fs::remove(out / "report.md");  // only a finished study has a report
   install_stop_signal_handlers();
   Study study(cfg, registry, out);
