@@ -122,7 +122,7 @@ WrapHit<T> wrap_in_frame(const OsimWrapObject& wo, const V3<T>& p1, const V3<T>&
     case OsimWrapObject::Type::Sphere:
       return wrap_ellipsoid(p1, p2, V3<double>(wo.radius_m, wo.radius_m, wo.radius_m), wo.wrap_axis, wo.wrap_sign, true);
     case OsimWrapObject::Type::Ellipsoid:
-      return wrap_ellipsoid(p1, p2, wo.dimensions_m, wo.wrap_axis, wo.wrap_sign, false);
+      return wrap_ellipsoid_plane(p1, p2, wo.dimensions_m, wo.wrap_axis, wo.wrap_sign);
     case OsimWrapObject::Type::Cylinder:
       return wrap_cylinder(p1, p2, wo.radius_m, wo.length_m, wo.wrap_axis, wo.wrap_sign);
     case OsimWrapObject::Type::Torus:

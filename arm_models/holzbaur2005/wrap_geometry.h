@@ -136,6 +136,101 @@ WrapHit<T> wrap_ellipsoid(const V3<T>& p1, const V3<T>& p2, const V3<double>& s,
   return h;
 }
 
+// Ellipsoid wrapping on OpenSim's wrapping plane: the plane through p1, p2
+// and c1, the point of the surface closest to the midpoint sv of the chord
+// the segment cuts from the ellipsoid (OpenSim's "midpoint" estimate of c1;
+// its "hybrid" method blends it with an axis-based estimate for paths nearly
+// parallel to an axis). A constrained quadrant mirrors c1 onto the active
+// side. Tangent points are tangent within that plane (as in OpenSim); the
+// surface path is the plane's section of the ellipsoid. Under u = p ./ s the
+// section is a small circle of the unit sphere, where the tangents are 2-D.
+template <class T>
+WrapHit<T> wrap_ellipsoid_plane(const V3<T>& p1, const V3<T>& p2, const V3<double>& s, int wrap_axis, int wrap_sign) {
+  using std::acos; using std::atan2; using std::sqrt; using std::cos; using std::sin;
+  WrapHit<T> h;
+  const V3<double> inv(1.0 / s[0], 1.0 / s[1], 1.0 / s[2]);
+  const V3<T> u1 = scaled(p1, inv), u2 = scaled(p2, inv);
+  const T n1 = norm(u1), n2 = norm(u2);
+  if (value_of(n1) < 1.0 || value_of(n2) < 1.0) { h.code = WrapCode::InsideRadius; return h; }
+  const V3<T> d = u2 - u1;
+  const double A = value_of(dot(d, d)), B = 2.0 * value_of(dot(u1, d)), C = value_of(dot(u1, u1)) - 1.0;
+  const double disc = B * B - 4.0 * A * C;
+  if (!(disc > 0.0)) return h;
+  const double t1 = (-B - std::sqrt(disc)) / (2.0 * A), t2 = (-B + std::sqrt(disc)) / (2.0 * A);
+  if (!(t1 > 0.0 && t1 < 1.0 && t2 > 0.0 && t2 < 1.0)) return h;
+  // Chord midpoint (the line parameter is the same in both spaces).
+  const T tm = -dot(u1, d) / dot(d, d);
+  const V3<T> sv = p1 + tm * (p2 - p1);
+  // Closest surface point to an interior point x: x_i s_i^2 / (s_i^2 + lambda),
+  // sum (.. / s_i)^2 = 1, lambda in (-min s^2, 0]; Newton in T.
+  const double smin2 = std::min(s[0] * s[0], std::min(s[1] * s[1], s[2] * s[2]));
+  auto closest = [&](const V3<T>& x) {
+    T lam = T(0.0);
+    int extra = 0;
+    for (int it = 0; it < 60 && extra < 3; ++it) {
+      T f = T(-1.0), df = T(0.0);
+      for (int i = 0; i < 3; ++i) {
+        const T den = s[i] * s[i] + lam;
+        const T q = (s[i] * x[i]) / den;
+        f = f + q * q;
+        df = df - 2.0 * q * q / den;
+      }
+      T next = lam - f / df;
+      if (value_of(next) <= -smin2) next = 0.5 * (lam + (-smin2));
+      const double step = std::fabs(value_of(next) - value_of(lam));
+      lam = next;
+      if (step < 1e-15 * smin2) ++extra;
+    }
+    V3<T> c;
+    for (int i = 0; i < 3; ++i) c[i] = x[i] * (s[i] * s[i]) / (s[i] * s[i] + lam);
+    return c;
+  };
+  V3<T> c1 = closest(sv);
+  // Constrained quadrant: c1 on the inactive side is moved to the boundary
+  // plane of the quadrant (OpenSim flips it and blends back half-way, to the
+  // bisection, for fan-type estimates) and projected back onto the surface.
+  if (wrap_sign != 0 && dsign(value_of(c1[wrap_axis])) != wrap_sign) {
+    c1[wrap_axis] = T(0.0);
+    c1 = closest(c1);
+  }
+  const V3<T> cu = scaled(c1, inv);  // on the unit sphere
+  V3<T> nrm = cross(d, cu - u1);
+  if (value_of(norm(nrm)) < 1e-12) return wrap_ellipsoid(p1, p2, s, wrap_axis, wrap_sign, false);
+  nrm = normalized(nrm);
+  const T dist = dot(nrm, u1);
+  const V3<T> cc = dist * nrm;
+  const T rho = sqrt(T(1.0) - dist * dist);
+  const V3<T> e1 = normalized(cu - cc);
+  const V3<T> e2 = cross(nrm, e1);
+  const V3<T> w1 = u1 - cc, w2 = u2 - cc;
+  const T th1 = atan2(dot(w1, e2), dot(w1, e1)), th2 = atan2(dot(w2, e2), dot(w2, e1));
+  const T a1 = acos(rho / norm(w1)), a2 = acos(rho / norm(w2));
+  const double sg = value_of(th1) >= 0.0 ? 1.0 : -1.0;
+  const T phi1 = th1 - sg * a1, phi2 = th2 + sg * a2;
+  T mag = sg * (phi1 - phi2);
+  // Just after engagement the tangent points nearly coincide; rounding can
+  // make the arc slightly negative: that is a zero arc, not a full turn.
+  if (value_of(mag) < 0.0 && value_of(mag) > -1e-6) mag = T(0.0) * mag;
+  while (value_of(mag) < 0.0) mag = mag + 2.0 * M_PI;
+  while (value_of(mag) >= 2.0 * M_PI) mag = mag - 2.0 * M_PI;
+  const T sweep = -sg * mag;
+  h.r1 = scaled(cc + rho * (cos(phi1) * e1 + sin(phi1) * e2), s);
+  h.r2 = scaled(cc + rho * (cos(phi1 + sweep) * e1 + sin(phi1 + sweep) * e2), s);
+  const double* xg = detail::gl16_nodes();
+  const double* wg = detail::gl16_weights();
+  T sum = T(0.0);
+  const T half = 0.5 * sweep, mid = phi1 + half;
+  for (int k = 0; k < 8; ++k) {
+    for (int sgn = -1; sgn <= 1; sgn += 2) {
+      const T phi = mid + (sgn * xg[k]) * half;
+      sum = sum + wg[k] * norm(scaled(rho * ((-sin(phi)) * e1 + cos(phi) * e2), s));
+    }
+  }
+  h.arc_m = sum * (0.5 * mag);
+  h.code = WrapCode::Mandatory;
+  return h;
+}
+
 // Cylinder of radius r about the z axis, centred at z = 0, of length L.
 template <class T>
 WrapHit<T> wrap_cylinder(const V3<T>& p1, const V3<T>& p2, double r, double L, int wrap_axis, int wrap_sign) {

@@ -189,7 +189,8 @@ TEST_CASE("holzbaur2005_lengths_and_moment_arms_match_opensim", "[holzbaur2005][
   std::printf("holzbaur2005 ref ALL length RMS %.3f mm, moment-arm RMS %.3f mm; worst muscle %.3f / %.3f mm\n",
               1e3 * rms(all_len), 1e3 * rms(all_ma), 1e3 * worst_len, 1e3 * worst_ma);
   CHECK(rms(all_len) < 1e-3);
-  CHECK(rms(all_ma) < 2e-3);  // see docs/holzbaur2005.md: ellipsoid wrapping plane differs from OpenSim's hybrid
+  CHECK(rms(all_ma) < 1e-3);
+  CHECK(worst_ma < 1e-3);
 }
 
 TEST_CASE("holzbaur2005_moment_arms_equal_minus_dL_dq", "[holzbaur2005][derivatives]") {
@@ -350,7 +351,7 @@ TEST_CASE("holzbaur2005_lengths_continuous_across_wrap_engagement", "[holzbaur20
         }
         if (std::fabs(La - Lb) > worst_jump) {
           worst_jump = std::fabs(La - Lb);
-          worst = arm->muscle(i).name + " dof " + std::to_string(j) + " at " + std::to_string(a);
+          worst = arm->muscle(i).name + " dof " + std::to_string(j) + " at " + std::to_string(a) + " (L " + std::to_string(La) + " -> " + std::to_string(Lb) + ")";
         }
       }
     }
