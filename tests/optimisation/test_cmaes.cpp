@@ -13,6 +13,7 @@
 
 #include "engine/atomic_file.h"
 #include "optimisation/cmaes.h"
+#include "optimisation/random.h"
 #include "optimisation/test_functions.h"
 #include "temp_path.h"
 
@@ -83,6 +84,54 @@ TEST_CASE("CMA-ES finds the global minimum of Rastrigin, Ackley and Judge", "[op
   }
 }
 
+TEST_CASE("CMA-ES first generation matches the tutorial's equations", "[optimisation][cmaes]") {
+  // Recompute generation 1 by hand (C = I, so y_k = z_k): sampling, weights,
+  // mean update (c_m = 1) and the CSA step-size update.
+  const int n = 3, lambda = 8, mu = 4;
+  const Eigen::Vector3d m0(0.5, 0.4, 0.6);
+  const double sigma0 = 0.01;
+  const auto sphere = [](const Eigen::VectorXd& x) { return (x - Eigen::Vector3d(0.1, 0.2, 0.3)).squaredNorm(); };
+  CmaesSettings s;
+  s.population_size = lambda;
+  s.initial_sigma = sigma0;
+  s.seed = 42;
+  s.max_evaluations = lambda;
+  const auto r = cmaes(serial(sphere), box(n, 0, 1), m0, s);
+  REQUIRE(r.steps == 1);
+
+  Rng rng(42);
+  std::vector<Eigen::VectorXd> y(lambda, Eigen::VectorXd(n));
+  std::vector<std::pair<double, int>> ranked;
+  for (int k = 0; k < lambda; ++k) {
+    for (int i = 0; i < n; ++i) y[k][i] = standard_normal(rng);
+    ranked.emplace_back(sphere(m0 + sigma0 * y[k]), k);
+  }
+  std::sort(ranked.begin(), ranked.end());
+  Eigen::VectorXd w(mu);
+  for (int i = 0; i < mu; ++i) w[i] = std::log((lambda + 1) / 2.0) - std::log(i + 1.0);
+  w /= w.sum();
+  Eigen::Vector3d y_w = Eigen::Vector3d::Zero();
+  for (int i = 0; i < mu; ++i) y_w += w[i] * y[ranked[i].second];
+  const double mu_eff = 1.0 / w.squaredNorm();
+  const double c_sigma = (mu_eff + 2) / (n + mu_eff + 5);
+  const double d_sigma = 1 + 2 * std::max(0.0, std::sqrt((mu_eff - 1) / (n + 1)) - 1) + c_sigma;
+  const double chi_n = std::sqrt(n) * (1 - 1.0 / (4 * n) + 1.0 / (21 * n * n));
+  const double ps_norm = std::sqrt(c_sigma * (2 - c_sigma) * mu_eff) * y_w.norm();
+  const Eigen::Vector3d m1 = m0 + sigma0 * y_w;
+  for (int i = 0; i < n; ++i) CHECK(r.mean[i] == Approx(m1[i]).epsilon(1e-12));
+  CHECK(r.sigma == Approx(sigma0 * std::exp(c_sigma / d_sigma * (ps_norm / chi_n - 1))).epsilon(1e-12));
+  CHECK(r.f == ranked[0].first);
+}
+
+TEST_CASE("CMA-ES step size grows on a linear function (CSA)", "[optimisation][cmaes]") {
+  CmaesSettings s;
+  s.initial_sigma = 1e-4;
+  s.max_evaluations = 30 * cmaes_default_population_size(2);
+  const auto linear = [](const Eigen::VectorXd& x) { return x[0] + 2.0 * x[1]; };
+  const auto r = cmaes(serial(linear), box(2, -1e3, 1e3), Eigen::Vector2d(0, 0), s);
+  CHECK(r.sigma > 10 * s.initial_sigma);
+}
+
 TEST_CASE("CMA-ES evaluates only points inside the bounds", "[optimisation][cmaes]") {
   const Bounds b{Eigen::Vector2d(-1, -2), Eigen::Vector2d(2, 1)};
   long outside = 0;
@@ -112,6 +161,7 @@ TEST_CASE("CMA-ES stop rules: target, max evaluations, tolx, tolfun, stop reques
   const auto sphere = [](const Eigen::VectorXd& x) { return x.squaredNorm(); };
   CmaesSettings s;
   s.target_f = 1e-6;
+  s.max_evaluations = 100000;
   auto r = cmaes(serial(sphere), b, x0, s);
   CHECK(r.stop_reason == StopReason::target_reached);
   CHECK(r.f <= 1e-6);
@@ -124,6 +174,7 @@ TEST_CASE("CMA-ES stop rules: target, max evaluations, tolx, tolfun, stop reques
   CHECK(r.steps == 14);
 
   s = {};
+  s.max_evaluations = 100000;  // safety net
   s.tolx = 1e-6;
   s.tolfun = 0.0;
   r = cmaes(serial(sphere), b, x0, s);
@@ -131,6 +182,7 @@ TEST_CASE("CMA-ES stop rules: target, max evaluations, tolx, tolfun, stop reques
   CHECK(r.x.norm() < 1e-4);
 
   s = {};
+  s.max_evaluations = 100000;  // safety net
   s.tolx = 0.0;
   s.tolfun = 1e-9;
   // A flat plateau: f constant, so the f range is 0 after 10 + ceil(90/7) = 23 generations.
@@ -139,6 +191,7 @@ TEST_CASE("CMA-ES stop rules: target, max evaluations, tolx, tolfun, stop reques
   CHECK(r.steps == 23);
 
   s = {};
+  s.max_evaluations = 100000;  // safety net
   int generations = 0;
   s.stop_requested = [&] { return generations >= 5; };
   s.progress = [&](const OptimiserProgress& p) {

@@ -50,6 +50,22 @@ TEST_CASE("parallel_for rethrows the exception of the lowest failing index", "[o
       CHECK(std::string(e.what()) == "index 17");
     }
   }
+  // The lowest index wins even when a higher one throws later.
+  try {
+    parallel_for(40, 2, [](std::size_t i) {
+      if (i == 17) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(30));
+        throw std::runtime_error("index 17");
+      }
+      if (i == 31) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(120));
+        throw std::runtime_error("index 31");
+      }
+    });
+    FAIL("no exception");
+  } catch (const std::runtime_error& e) {
+    CHECK(std::string(e.what()) == "index 17");
+  }
 }
 
 TEST_CASE("parallel_for really runs bodies concurrently", "[optimisation][parallel]") {

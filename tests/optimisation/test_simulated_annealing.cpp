@@ -30,6 +30,7 @@ SimulatedAnnealingSettings goffe_settings() {
   s.rt = 0.5;
   s.stop_rule = SaStopRule::goffe_eps;
   s.initial_step = Eigen::Vector2d(1.0, 1.0);
+  s.max_evaluations = 100000;  // a safety net: a broken SA fails instead of running forever
   return s;
 }
 
@@ -74,10 +75,12 @@ TEST_CASE("SA reaches the minimum of Rosenbrock in 2 and 4 dimensions", "[optimi
     s.stop_rule = SaStopRule::goffe_eps;
     s.eps = 1e-10;
     s.seed = 3;
+    s.max_evaluations = 300000;  // (about 30000 / 64000 needed)
     Eigen::VectorXd x0 = Eigen::VectorXd::Zero(n);
     x0[0] = -1.2;
     const auto r = simulated_annealing(rosenbrock, box(n, -5, 5), x0, s);
     INFO("n = " << n << ", f = " << r.f << ", evaluations = " << r.evaluations);
+    CHECK(r.stop_reason == StopReason::goffe_eps);
     CHECK(r.f < 1e-6);
     CHECK((r.x - Eigen::VectorXd::Ones(n)).cwiseAbs().maxCoeff() < 5e-3);
   }
@@ -89,6 +92,7 @@ TEST_CASE("SA finds the global minimum of Rastrigin and Ackley", "[optimisation]
   s.initial_temperature = 20.0;
   s.stop_rule = SaStopRule::goffe_eps;
   s.eps = 1e-9;
+  s.max_evaluations = 300000;  // (about 30000 / 47000 needed)
   for (std::uint64_t seed : {1u, 2u, 3u}) {
     s.seed = seed;
     const auto r = simulated_annealing(rastrigin, box(2, -5.12, 5.12), Eigen::Vector2d(4.0, -3.5), s);
@@ -156,13 +160,90 @@ TEST_CASE("SA stop rules: Goffe EPS, either, max evaluations, stop request", "[o
   CHECK(m.stop_reason == StopReason::max_evaluations);
   CHECK(m.evaluations == 777);
 
-  s.max_evaluations = 0;
+  s.max_evaluations = 100000;
   long calls = 0;
   s.stop_requested = [&] { return calls >= 250; };
   const auto i = simulated_annealing([&](const Eigen::VectorXd& x) { ++calls; return judge(x); },
                                      box(2, -10, 10), x0, s);
   CHECK(i.stop_reason == StopReason::interrupted);
   CHECK(i.evaluations == 250);
+}
+
+TEST_CASE("SA step lengths follow Corana's rule and are capped at UB - LB", "[optimisation][sa]") {
+  const Bounds b = box(2, -1, 1);
+  const Eigen::Vector2d x0(0.1, -0.2);
+  SimulatedAnnealingSettings s;
+  s.initial_step = Eigen::Vector2d(1e-3, 2e-3);
+  const double grow = 1.0 + s.step_adjust_c * (1.0 - 0.6) / 0.4;  // acceptance ratio 1
+  const double shrink = 1.0 + s.step_adjust_c * ((0.4 - 0.0) / 0.4);  // acceptance ratio 0
+  // Flat f: every trial is accepted (f' <= f).
+  const auto flat = [](const Eigen::VectorXd&) { return 1.0; };
+  for (int k : {1, 2, 3}) {
+    s.max_evaluations = 1 + k * s.ns * 2;  // exactly k adjustments
+    const auto r = simulated_annealing(flat, b, x0, s);
+    CHECK(r.accepted == k * s.ns * 2);
+    Eigen::Vector2d expected = s.initial_step;
+    for (int i = 0; i < k; ++i) expected *= grow;
+    CHECK(r.step_lengths == expected);
+  }
+  s.max_evaluations = 1 + 10 * s.ns * 2;  // 3^10 * 1e-3 > 2: capped
+  CHECK(simulated_annealing(flat, b, x0, s).step_lengths == b.width());
+  // Steep f: every uphill trial is rejected.
+  s.initial_step = Eigen::Vector2d(0.5, 0.25);
+  const auto steep = [&](const Eigen::VectorXd& x) { return 1e12 * (x - x0).squaredNorm(); };
+  s.max_evaluations = 1 + 2 * s.ns * 2;
+  const auto r = simulated_annealing(steep, b, x0, s);
+  CHECK(r.accepted == 0);
+  CHECK(r.step_lengths == Eigen::Vector2d(0.5 / shrink / shrink, 0.25 / shrink / shrink));
+}
+
+TEST_CASE("SA step adjustment uses the acceptance ratio of each coordinate", "[optimisation][sa]") {
+  // Scripted acceptances: in the first NS = 20 sweeps coordinate 0 is accepted
+  // 15 times (r = 0.75), coordinate 1 4 times (r = 0.2), coordinate 2 10 times
+  // (r = 0.5). Accepted trials get ever lower f, rejected ones f = 1e300.
+  long calls = 0;
+  const auto scripted = [&](const Eigen::VectorXd&) {
+    const long c = calls++;
+    if (c == 0) return 0.0;
+    const long t = c - 1, h = t % 3, sweep = t / 3;
+    const long accepted_sweeps[3] = {15, 4, 10};
+    return sweep < accepted_sweeps[h] ? -static_cast<double>(c) : 1e300;
+  };
+  SimulatedAnnealingSettings s;
+  s.initial_step = Eigen::Vector3d(0.1, 0.2, 0.3);
+  s.max_evaluations = 1 + s.ns * 3;
+  const auto r = simulated_annealing(scripted, box(3, -1, 1), Eigen::Vector3d(0, 0, 0), s);
+  CHECK(r.accepted == 15 + 4 + 10);
+  CHECK(r.step_lengths[0] == 0.1 * (1.0 + 2.0 * (0.75 - 0.6) / 0.4));
+  CHECK(r.step_lengths[1] == 0.2 / (1.0 + 2.0 * ((0.4 - 0.2) / 0.4)));
+  CHECK(r.step_lengths[2] == 0.3);
+}
+
+TEST_CASE("SA Goffe rule needs the final point to equal the best one", "[optimisation][sa]") {
+  // f = 0 only at x0 = 0, 1 elsewhere: at high T the walk leaves x0 and ends
+  // each temperature at f = 1 (the same value every time), but the rule must
+  // wait until the end point is also within EPS of the best, f = 0.
+  const auto spike = [](const Eigen::VectorXd& x) { return std::fabs(x[0]) < 1e-12 ? 0.0 : 1.0; };
+  SimulatedAnnealingSettings s;
+  s.rt = 0.5;
+  s.stop_rule = SaStopRule::goffe_eps;
+  s.max_evaluations = 100000;
+  const auto r = simulated_annealing(spike, box(1, -1, 1), Eigen::VectorXd::Zero(1), s);
+  CHECK(r.stop_reason == StopReason::goffe_eps);
+  CHECK(r.f == 0.0);
+  // T = 5 / 2^k: uphill moves (p = exp(-1/T)) stay likely over 100 trials until T < 0.2.
+  CHECK(r.steps >= 9);
+}
+
+TEST_CASE("SA never accepts a non-finite value, even from a non-finite start", "[optimisation][sa]") {
+  const auto nan = [](const Eigen::VectorXd&) { return std::numeric_limits<double>::quiet_NaN(); };
+  SimulatedAnnealingSettings s = short_schedule();
+  s.max_evaluations = 500;
+  const auto r = simulated_annealing(nan, box(2, -1, 1), Eigen::Vector2d(0.5, 0.5), s);
+  CHECK(r.accepted == 0);
+  CHECK(r.nonfinite_evaluations == 500);
+  CHECK(std::isinf(r.f));
+  CHECK(r.x == Eigen::Vector2d(0.5, 0.5));
 }
 
 TEST_CASE("SA treats non-finite values as +inf and never accepts them", "[optimisation][sa]") {
@@ -269,7 +350,7 @@ TEST_CASE("SA stopped mid-temperature (stop flag, timed checkpoints) resumes bit
   s.stop_requested = [&] { return calls >= limit; };
   // Three sessions, each stopped in the middle of a temperature.
   SimulatedAnnealingResult r;
-  for (long stop_at : {37L, 301L, 555L, 1L << 40}) {
+  for (long stop_at : {38L, 302L, 556L, 1L << 40}) {  // even: mid-sweep (h = 1)
     limit = stop_at;
     r = simulated_annealing(counted, b, x0, s);
     if (stop_at < 1000) CHECK(r.stop_reason == StopReason::interrupted);
