@@ -256,6 +256,13 @@ std::string to_string(SaStopRule rule) {
   return "?";
 }
 
+SaStopRule sa_stop_rule_from_string(const std::string& name) {
+  for (SaStopRule r : {SaStopRule::min_temperature, SaStopRule::goffe_eps, SaStopRule::either})
+    if (to_string(r) == name) return r;
+  throw std::invalid_argument("unknown SA stop rule '" + name +
+                              "' (expected min_temperature, goffe_eps or either)");
+}
+
 long sa_temperature_count(double t0, double rt, double t_min) {
   long count = 1;
   double t = t0;

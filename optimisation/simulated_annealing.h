@@ -48,6 +48,8 @@ enum class SaStopRule {
   either,           // whichever fires first
 };
 std::string to_string(SaStopRule rule);
+// "min_temperature", "goffe_eps" or "either"; throws std::invalid_argument otherwise.
+SaStopRule sa_stop_rule_from_string(const std::string& name);
 
 struct SimulatedAnnealingSettings {
   int ns = 20;                  // NS, sweeps between step-length adjustments (Corana: 20)

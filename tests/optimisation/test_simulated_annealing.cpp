@@ -424,6 +424,9 @@ TEST_CASE("SA rejects a corrupted checkpoint file with a clear error", "[optimis
 }
 
 TEST_CASE("SA validates its settings", "[optimisation][sa]") {
+  CHECK(sa_stop_rule_from_string("goffe_eps") == SaStopRule::goffe_eps);
+  CHECK(sa_stop_rule_from_string(to_string(SaStopRule::either)) == SaStopRule::either);
+  CHECK_THROWS_WITH(sa_stop_rule_from_string("tmin"), Contains("tmin"));
   const Bounds b = box(2, -1, 1);
   SimulatedAnnealingSettings s;
   s.rt = 1.0;
