@@ -8,6 +8,8 @@
 #include <fstream>
 #include <map>
 #include <random>
+
+#include <Eigen/LU>
 #include <sstream>
 
 #include "arm_models/holzbaur2005/arm_statics.h"
@@ -390,4 +392,147 @@ TEST_CASE("holzbaur2005_engine_model_drives_the_arm", "[holzbaur2005][engine]") 
   S::Vector tau;
   model->matter().multiplyBySystemJacobianTranspose(s, Fb, tau);
   for (int j = 0; j < 5; ++j) CHECK(tau[j] == Approx(g[j]).margin(1e-9));
+}
+
+// Wrap engagement along the kinematic null space of Liao's task: endpoint at
+// x_des = (0, 0.27, -0.05) m in Liao's frame (x lateral, y anterior, z up,
+// origin at the incisura jugularis, taken here as the thorax origin), palm
+// vertical, shoulder_elv q2 = 0..90 deg; also targets 5 cm away along each
+// axis. Solves the remaining 4 coordinates by Newton (exact Jacobians), then
+// reports every wrap switch and checks the lengths stay continuous there.
+TEST_CASE("holzbaur2005_liao_workspace_wrap_switches", "[holzbaur2005][wrap]") {
+  const auto arm = arm16();
+  auto data = fesarm::make_holzbaur_data(*arm);
+  auto liao_to_thorax = [](double x, double y, double z) { return Eigen::Vector3d(y, z, x); };
+  const double off[7][3] = {{0, 0, 0}, {0.05, 0, 0}, {-0.05, 0, 0}, {0, 0.05, 0}, {0, -0.05, 0}, {0, 0, 0.05}, {0, 0, -0.05}};
+  int solved = 0, total = 0, switches = 0;
+  double worst_jump = 0.0;
+  for (const auto& o : off) {
+    const Eigen::Vector3d target = liao_to_thorax(0.0 + o[0], 0.27 + o[1], -0.05 + o[2]);
+    Eigen::VectorXd q(5);
+    q << 60 * M_PI / 180, 0.0, -30 * M_PI / 180, 90 * M_PI / 180, 0.0;
+    std::vector<unsigned> last;
+    Eigen::VectorXd lastL;
+    double last_q2 = 0;
+    for (int deg = 0; deg <= 90; ++deg) {
+      q[1] = deg * M_PI / 180;
+      ++total;
+      bool ok = false;
+      for (int it = 0; it < 50; ++it) {
+        const Eigen::Vector3d e = fesarm::endpoint_position_m(*arm, data, q) - target;
+        const double nv = fesarm::palm_normal(*arm, data, q)[1];
+        Eigen::Vector4d r(e[0], e[1], e[2], nv);
+        if (r.norm() < 1e-10) { ok = true; break; }
+        const auto J = fesarm::endpoint_jacobian(*arm, data, q);
+        const auto Jn = fesarm::palm_normal_jacobian(*arm, data, q);
+        Eigen::Matrix4d A;
+        const int free_idx[4] = {0, 2, 3, 4};
+        for (int c = 0; c < 4; ++c) {
+          for (int i = 0; i < 3; ++i) A(i, c) = J(i, free_idx[c]);
+          A(3, c) = Jn(1, free_idx[c]);
+        }
+        const Eigen::Vector4d dx = A.fullPivLu().solve(-r);
+        const double scale = std::min(1.0, 0.3 / dx.cwiseAbs().maxCoeff());
+        for (int c = 0; c < 4; ++c) q[free_idx[c]] += scale * dx[c];
+      }
+      for (int c = 0; c < 5; ++c)
+        if (q[c] < arm->range_min()[c] - 1e-9 || q[c] > arm->range_max()[c] + 1e-9) ok = false;
+      if (deg % 15 == 0 && o[0] == 0 && o[1] == 0 && o[2] == 0)
+        std::printf("holzbaur2005 liao null space: q2 %2d deg: q = (%.1f %.1f %.1f %.1f %.1f) deg%s\n", deg, q[0] * 180 / M_PI,
+                    q[1] * 180 / M_PI, q[2] * 180 / M_PI, q[3] * 180 / M_PI, q[4] * 180 / M_PI, ok ? "" : " (unsolved or out of range)");
+      if (!ok) {  // no solution inside the coordinate ranges: restart the continuation
+        last.clear();
+        q << 60 * M_PI / 180, q[1], -30 * M_PI / 180, 90 * M_PI / 180, 0.0;
+        continue;
+      }
+      ++solved;
+      const Eigen::VectorXd L = fesarm::muscle_lengths_m(*arm, data, q);
+      const auto engaged = data.wraps_engaged;
+      if (!last.empty()) {
+        for (int i = 0; i < arm->num_muscles(); ++i) {
+          if (engaged[i] == last[i]) continue;
+          ++switches;
+          const double jump = std::fabs(L[i] - lastL[i]);
+          const auto& mu = arm->osim().muscles[arm->muscle(i).osim_index];
+          bool constrained = false;
+          for (std::size_t w = 0; w < mu.wraps.size(); ++w)
+            if (((engaged[i] ^ last[i]) & (1u << w)) && arm->osim().wrap_objects[mu.wraps[w].wrap_object].wrap_sign != 0)
+              constrained = true;
+          if (!constrained) worst_jump = std::max(worst_jump, jump);
+          std::string on, off_s;
+          for (std::size_t w = 0; w < mu.wraps.size(); ++w) {
+            const std::string n = arm->osim().wrap_objects[mu.wraps[w].wrap_object].name;
+            if ((engaged[i] & (1u << w)) && !(last[i] & (1u << w))) on += " +" + n;
+            if (!(engaged[i] & (1u << w)) && (last[i] & (1u << w))) off_s += " -" + n;
+          }
+          std::printf("holzbaur2005 liao switch: target offset (%+.2f %+.2f %+.2f) q2 %2.0f->%2.0f deg %-8s%s%s%s (dL over 1 deg %.2f mm)\n",
+                      o[0], o[1], o[2], last_q2, double(deg), arm->muscle(i).name.c_str(), on.c_str(), off_s.c_str(),
+                      constrained ? " [quadrant]" : "", 1e3 * jump);
+        }
+      }
+      last = engaged;
+      lastL = L;
+      last_q2 = deg;
+    }
+  }
+  std::printf("holzbaur2005 liao workspace: %d of %d null-space postures solved inside the coordinate ranges, %d wrap switches along them\n",
+              solved, total, switches);
+  // The task's postures (Liao's q2 = 16-24 deg, elbow flexed, hand in front of
+  // the chest) lie in the grid below; every grid edge where a wrap toggles is
+  // bisected and the length jump at the switch measured.
+  const int n = 5;
+  const double glo[5] = {30 * M_PI / 180, 5 * M_PI / 180, -60 * M_PI / 180, 30 * M_PI / 180, -60 * M_PI / 180};
+  const double ghi[5] = {130 * M_PI / 180, 90 * M_PI / 180, 20 * M_PI / 180, 130 * M_PI / 180, 60 * M_PI / 180};
+  std::map<std::string, int> toggles;
+  std::map<std::string, double> jump_at;
+  int edges = 0;
+  for (int idx = 0; idx < n * n * n * n * n; ++idx) {
+    int r = idx;
+    Eigen::VectorXd q0(5);
+    int coord[5];
+    for (int c = 0; c < 5; ++c) { coord[c] = r % n; r /= n; q0[c] = glo[c] + (ghi[c] - glo[c]) * coord[c] / (n - 1); }
+    fesarm::muscle_lengths_m(*arm, data, q0);
+    const auto e0 = data.wraps_engaged;
+    for (int c = 0; c < 5; ++c) {
+      if (coord[c] == n - 1) continue;
+      Eigen::VectorXd q1 = q0;
+      q1[c] += (ghi[c] - glo[c]) / (n - 1);
+      fesarm::muscle_lengths_m(*arm, data, q1);
+      const auto e1 = data.wraps_engaged;
+      ++edges;
+      for (int i = 0; i < arm->num_muscles(); ++i) {
+        if (e0[i] == e1[i]) continue;
+        const auto& mu = arm->osim().muscles[arm->muscle(i).osim_index];
+        const unsigned changed = e0[i] ^ e1[i];
+        bool constrained = false;
+        std::string key = arm->muscle(i).name + " over";
+        for (std::size_t w = 0; w < mu.wraps.size(); ++w)
+          if (changed & (1u << w)) {
+            const auto& wo = arm->osim().wrap_objects[mu.wraps[w].wrap_object];
+            key += " " + wo.name + (wo.wrap_sign != 0 ? " [" + wo.quadrant + "]" : "");
+            if (wo.wrap_sign != 0) constrained = true;
+          }
+        ++toggles[key];
+        // bisect for the switch along this edge
+        double ta = 0, tb = 1;
+        for (int it = 0; it < 40; ++it) {
+          const double tm = 0.5 * (ta + tb);
+          fesarm::muscle_lengths_m(*arm, data, q0 + tm * (q1 - q0));
+          if (data.wraps_engaged[i] == e0[i]) ta = tm; else tb = tm;
+        }
+        const double La = fesarm::muscle_lengths_m(*arm, data, q0 + ta * (q1 - q0))[i];
+        const double Lb = fesarm::muscle_lengths_m(*arm, data, q0 + tb * (q1 - q0))[i];
+        jump_at[key] = std::max(jump_at[key], std::fabs(La - Lb));
+        if (!constrained) worst_jump = std::max(worst_jump, std::fabs(La - Lb));
+      }
+    }
+  }
+  std::printf("holzbaur2005 liao grid: %d postures (5^5 over elv 30..130, q2 5..90, rot -60..20, elbow 30..130, pro_sup -60..60 deg), %d edges\n",
+              n * n * n * n * n, edges);
+  for (const auto& [key, count] : toggles)
+    std::printf("holzbaur2005 liao grid switch: %-55s on %4d edges, largest length jump at the switch %.3f mm\n", key.c_str(),
+                count, 1e3 * jump_at[key]);
+  CHECK(!toggles.empty());
+  // Unconstrained wraps engage continuously (OpenSim's 0.5 mm pass tolerance).
+  CHECK(worst_jump < 5e-4);
 }
