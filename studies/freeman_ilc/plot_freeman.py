@@ -125,3 +125,23 @@ ax14[0].set_title("Fig. 14: a) stimulation, b) ILC update (matched model)")
 fig14.tight_layout()
 fig14.savefig(os.path.join(out, "fig14_stimulation.png"), dpi=120)
 print("figures written to", out)
+
+# Beyond the paper: matched model under perturbations and norm-optimal ILC
+bdir = os.path.join(out, "beyond")
+if os.path.isdir(bdir):
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    _, base = read(os.path.join(out, "model_" + matched, "norms.csv"))
+    ax.plot(base["trial"], base["rms_hand_error_mm"], "k-o", ms=3, label="nominal (adjoint, β = 0.2)")
+    for name in sorted(os.listdir(bdir)):
+        p = os.path.join(bdir, name, "model_" + matched, "norms.csv")
+        if os.path.exists(p):
+            _, n = read(p)
+            ax.plot(n["trial"], n["rms_hand_error_mm"], "o-", ms=3, label=name.replace("_", " "))
+    ax.axhline(5, color="k", ls="--", lw=0.8)
+    ax.set_yscale("log")
+    ax.set_xlabel("trial")
+    ax.set_ylabel("RMS hand error (mm)")
+    ax.set_title("Beyond the paper: noise, disturbance, fatigue, model error, norm-optimal ILC")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "fig_beyond.png"), dpi=120)

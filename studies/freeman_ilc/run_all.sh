@@ -1,0 +1,23 @@
+#!/bin/bash
+# Regenerates studies/results/freeman (run from the repository root with a
+# Release build in BUILD, default build-free). The ILC runs checkpoint per
+# trial: rerunning without --fresh resumes where a killed run stopped.
+set -euo pipefail
+BUILD=${BUILD:-build-free}
+BIN=$BUILD/studies/freeman_ilc/fesarm_freeman
+OUT=studies/results/freeman
+$BIN configs/freeman_ilc.toml --out $OUT --fresh
+M='ilc.design_ratios=[0.07]'
+$BIN configs/freeman_ilc.toml --out $OUT/beyond/noise --fresh --set "$M" --set perturbations.noise_std_deg=0.2
+$BIN configs/freeman_ilc.toml --out $OUT/beyond/disturbance --fresh --set "$M" --set perturbations.disturbance_Nm=0.1
+$BIN configs/freeman_ilc.toml --out $OUT/beyond/fatigue --fresh --set "$M" --set perturbations.fatigue_per_trial=0.01
+$BIN configs/freeman_ilc.toml --out $OUT/beyond/norm_optimal --fresh --set "$M" --set ilc.algorithm=norm_optimal
+$BIN configs/freeman_ilc.toml --out $OUT/beyond/muscle_model_error --fresh --set "$M" \
+  --set controller.triceps_model.torque_max_Nm=6.4 --set controller.triceps_model.fa_beta_opt_rad=1.5
+$BIN configs/freeman_ilc.toml --out $OUT/beyond/stiff_robot --fresh --set "$M" \
+  --set robot.K_K1_Nm_per_rad=2000 --set robot.K_B1_Nms_per_rad=100
+$BIN configs/freeman_ilc.toml --out $OUT/beyond/intersection_target --fresh --set "$M" \
+  --set robot.shoulder_target=intersection --set ilc.trials=5
+/usr/bin/python3 studies/freeman_ilc/plot_freeman.py $OUT
+# keep the trials the figures use (1-5 and the last of the matched model)
+find $OUT -name 'trial_*.csv' ! -path "$OUT/model_r0.07/trial_0[1-5].csv" ! -path "$OUT/model_r0.07/trial_20.csv" -delete
