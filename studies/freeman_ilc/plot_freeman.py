@@ -37,7 +37,13 @@ for h in head:
         bw = design["bandwidth_Hz"][design["ratio_s"].index(r)]
         name = f"ratio {r:g}: {bw:.2f} Hz (paper {paper_bw.get(r, float('nan')):.2f})"
         ax[0].semilogx(bode["f_Hz"], bode[h], label=name)
-        ax[1].semilogx(bode["f_Hz"], bode["phase_deg_" + lab])
+        ph, prev, off = [], None, 0.0
+        for v in bode["phase_deg_" + lab]:  # unwrap
+            if prev is not None and v + off - prev > 180:
+                off -= 360
+            ph.append(v + off)
+            prev = v + off
+        ax[1].semilogx(bode["f_Hz"], ph)
 ax[0].axhline(-3, color="k", lw=0.5, ls=":")
 ax[0].set_ylabel("|P| (dB)")
 ax[0].set_ylim(-60, 10)
