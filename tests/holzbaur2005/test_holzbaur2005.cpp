@@ -536,3 +536,41 @@ TEST_CASE("holzbaur2005_liao_workspace_wrap_switches", "[holzbaur2005][wrap]") {
   // Unconstrained wraps engage continuously (OpenSim's 0.5 mm pass tolerance).
   CHECK(worst_jump < 5e-4);
 }
+
+// The Simbody system (custom mobilizers with AD-derived H and HDot) conserves
+// energy in a passive swing and puts the bodies where the file's kinematics do.
+TEST_CASE("holzbaur2005_simbody_mobilizers_consistent", "[holzbaur2005][engine]") {
+  const auto arm = arm16();
+  fesarm::MuscleRegistry reg;
+  fesarm::register_builtin_muscles(reg);
+  auto model = fesarm::build_model(fesarm::make_holzbaur2005_spec(arm, reg));
+  S::State s = model->default_state();
+  const double q0[5] = {0.4, 0.9, -0.5, 1.0, 0.3}, u0[5] = {0.5, -0.3, 0.8, -1.0, 1.5};
+  for (int i = 0; i < 5; ++i) { s.updQ()[i] = q0[i]; s.updU()[i] = u0[i]; }
+  model->system().realize(s, S::Stage::Velocity);
+  // Body poses: Simbody vs the arm's kinematics.
+  Eigen::VectorXd q(5);
+  for (int i = 0; i < 5; ++i) q[i] = q0[i];
+  const auto& mobod = model->matter();
+  const char* names[3] = {"humerus", "ulna", "capitate"};
+  for (int b = 0; b < 3; ++b) {
+    const auto pose = fesarm::body_pose(*arm, q, names[b]);
+    const S::Transform X = mobod.getMobilizedBody(S::MobilizedBodyIndex(b + 1)).getBodyTransform(s);
+    for (int i = 0; i < 3; ++i) {
+      CHECK(X.p()[i] == Approx(pose.p_TB[i]).margin(1e-12));
+      for (int j = 0; j < 3; ++j) CHECK(X.R().asMat33()(i, j) == Approx(pose.R_TB(i, j)).margin(1e-12));
+    }
+  }
+  // Passive swing under gravity: total energy conserved.
+  const double E0 = model->system().calcEnergy(s);
+  S::RungeKuttaMersonIntegrator integ(model->system());
+  integ.setAccuracy(1e-9);
+  S::TimeStepper ts(model->system(), integ);
+  ts.initialize(s);
+  ts.stepTo(0.3);
+  const S::State& s1 = integ.getState();
+  const double E1 = model->system().calcEnergy(s1);
+  INFO("E0 " << E0 << " E1 " << E1);
+  CHECK(std::fabs(E1 - E0) < 1e-6 * std::max(1.0, std::fabs(E0)));
+  CHECK(std::fabs(s1.getQ()[3] - q0[3]) > 1e-3);  // it moved
+}
