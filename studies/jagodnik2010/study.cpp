@@ -110,6 +110,8 @@ struct OptimisedController {
   long evaluations = 0;
   std::string stop_reason;
   double wall_s = 0.0;
+  long session_evaluations = 0;  // made by this invocation (less than `evaluations` after a resume)
+  bool resumed = false;
   bool interrupted = false;
 };
 
@@ -186,6 +188,8 @@ class Study {
     r.evaluations = res.evaluations;
     r.stop_reason = to_string(res.stop_reason);
     r.wall_s = res.session_wall_time_s;
+    r.session_evaluations = res.session_evaluations;
+    r.resumed = res.resumed;
     r.interrupted = res.stop_reason == StopReason::interrupted;
     return r;
   }
@@ -289,7 +293,8 @@ int run_jagodnik2010_study(const std::string& config_path, const std::string& ou
     }
   // Best run per controller, and the seed-to-seed spread of the gains.
   std::vector<OptimisedController> best;
-  std::string runs_csv = "controller,optimiser,seed,cost,evaluations,stop_reason,session_wall_s,parameters\n";
+  std::string runs_csv =
+      "controller,optimiser,seed,cost,evaluations,session_evaluations,resumed,stop_reason,session_wall_s,parameters\n";
   for (const std::string& c : cfg.controllers) {
     const OptimisedController* b = nullptr;
     for (const auto& r : runs)
@@ -298,7 +303,8 @@ int run_jagodnik2010_study(const std::string& config_path, const std::string& ou
   }
   for (const auto& r : runs) {
     runs_csv += r.controller + "," + r.optimiser + "," + std::to_string(r.seed) + "," + num(r.cost, 6) + "," +
-                std::to_string(r.evaluations) + "," + r.stop_reason + "," + num(r.wall_s, 1) + ",";
+                std::to_string(r.evaluations) + "," + std::to_string(r.session_evaluations) + "," +
+                (r.resumed ? "true" : "false") + "," + r.stop_reason + "," + num(r.wall_s, 1) + ",";
     for (Eigen::Index i = 0; i < r.parameters.size(); ++i) runs_csv += (i ? " " : "") + num(r.parameters[i], 6);
     runs_csv += "\n";
   }

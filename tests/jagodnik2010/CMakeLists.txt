@@ -1,1 +1,1 @@
-fesarm_add_test(test_jagodnik2010 test_jagodnik2010.cpp)
+fesarm_add_test(test_jagodnik2010 test_jagodnik2010.cpp test_study_resume.cpp)

@@ -1,0 +1,111 @@
+// The study command survives kill -9 and SIGTERM at any moment: re-running
+// the same command resumes from the checkpoints and ends with the same
+// tables, bit for bit, as an uninterrupted run.
+#include <catch2/catch.hpp>
+
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <stdlib.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "engine/atomic_file.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// A shrunken study: short movements, few tasks, small budgets (seconds).
+const char* kStudy = R"(
+[study]
+controllers = ["2", "16"]
+optimiser = "cmaes"
+seeds = [1, 2]
+threads = 2
+[task]
+duration_s = 0.25
+[cmaes]
+max_evaluations = 24
+[evaluation]
+tasks = 6
+tests = ["generality", "robustness"]
+[figures]
+p_only_comparison = false
+low_weight_per_N = 0
+plot = false
+)";
+
+std::string make_tmp() {
+  std::string t = (fs::temp_directory_path() / "fesarm_resume_XXXXXX").string();
+  REQUIRE(::mkdtemp(t.data()) != nullptr);
+  return t;
+}
+
+int run_to_end(const std::string& cfg, const std::string& out) {
+  const std::string cmd = std::string(FESARM_BINARY) + " jagodnik2010 " + cfg + " --out " + out + " > /dev/null 2>&1";
+  return WEXITSTATUS(std::system(cmd.c_str()));
+}
+
+int checkpoint_count(const std::string& out) {
+  int n = 0;
+  if (fs::exists(out + "/checkpoints"))
+    for (const auto& e : fs::directory_iterator(out + "/checkpoints"))
+      if (e.path().extension() == ".ckpt") ++n;
+  return n;
+}
+
+// Start the study, wait until it has written `checkpoints` checkpoint files
+// (plus `delay_ms`, to land mid-generation), kill it with `sig`, reap it.
+void run_and_kill(const std::string& cfg, const std::string& out, int sig, int checkpoints, int delay_ms) {
+  std::fflush(nullptr);  // no duplicated buffered output in the child
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    ::freopen("/dev/null", "w", stdout);
+    ::freopen("/dev/null", "w", stderr);
+    ::execl(FESARM_BINARY, FESARM_BINARY, "jagodnik2010", cfg.c_str(), "--out", out.c_str(), (char*)nullptr);
+    ::_exit(127);
+  }
+  for (int i = 0; i < 1200 && checkpoint_count(out) < checkpoints; ++i) ::usleep(50000);
+  ::usleep(static_cast<useconds_t>(delay_ms) * 1000);
+  ::kill(pid, sig);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+}
+
+}  // namespace
+
+TEST_CASE("the study resumes after kill -9 and SIGTERM with identical results", "[jagodnik][resume]") {
+  const std::string dir = make_tmp();
+  const std::string cfg = dir + "/study.toml";
+  std::ofstream(cfg) << kStudy;
+  REQUIRE(run_to_end(cfg, dir + "/straight") == 0);
+  const std::string t3 = fesarm::read_file(dir + "/straight/table3.csv");
+  const std::string t4 = fesarm::read_file(dir + "/straight/table4.csv");
+  const std::string gains = fesarm::read_file(dir + "/straight/gains.csv");
+
+  int k = 0;
+  for (int sig : {SIGKILL, SIGTERM}) {
+    const std::string out = dir + "/killed" + std::to_string(k++);
+    run_and_kill(cfg, out, sig, 1, 150);  // inside the first optimisation
+    run_and_kill(cfg, out, sig, 3, 300);  // inside the third
+    CHECK_FALSE(fs::exists(out + "/report.md"));  // not finished yet
+    REQUIRE(run_to_end(cfg, out) == 0);
+    INFO("signal " << sig);
+    // Work done before the kills was kept: some run continued from a checkpoint.
+    CHECK_THAT(fesarm::read_file(out + "/optimisation_runs.csv"), Catch::Contains(",true,"));
+    CHECK(fesarm::read_file(out + "/table3.csv") == t3);
+    CHECK(fesarm::read_file(out + "/table4.csv") == t4);
+    CHECK(fesarm::read_file(out + "/gains.csv") == gains);
+  }
+  // A changed problem is refused for the same output directory.
+  const std::string cmd = std::string(FESARM_BINARY) + " jagodnik2010 " + cfg + " --out " + dir +
+                          "/straight --set muscle.constants.fl_width=0.6 > /dev/null 2> " + dir + "/err.txt";
+  CHECK(WEXITSTATUS(std::system(cmd.c_str())) == 2);
+  CHECK_THAT(fesarm::read_file(dir + "/err.txt"), Catch::Contains("different problem") && Catch::Contains("fl_width"));
+  fs::remove_all(dir);
+}
