@@ -83,6 +83,15 @@ std::array<Eigen::MatrixXd, kHolzbaurDofs> moment_arm_derivatives(const Holzbaur
   return dR;
 }
 
+Eigen::MatrixXd moment_arm_derivative_times_force(const HolzbaurArm& arm, HolzbaurData& data,
+                                                  const Eigen::VectorXd& q, const Eigen::VectorXd& force_N) {
+  if (force_N.size() != arm.num_muscles()) throw std::invalid_argument("holzbaur2005: one force per muscle");
+  const auto dR = moment_arm_derivatives(arm, data, q);
+  Eigen::MatrixXd K(kHolzbaurDofs, kHolzbaurDofs);
+  for (int k = 0; k < kHolzbaurDofs; ++k) K.col(k) = dR[static_cast<std::size_t>(k)].transpose() * force_N;
+  return K;
+}
+
 Eigen::VectorXd lengthening_speeds_mps(const HolzbaurArm& arm, HolzbaurData& data, const Eigen::VectorXd& q,
                                        const Eigen::VectorXd& qdot) {
   if (qdot.size() != kHolzbaurDofs) throw std::invalid_argument("holzbaur2005: qdot must have 5 entries");

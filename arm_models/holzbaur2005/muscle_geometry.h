@@ -26,6 +26,11 @@ Eigen::VectorXd muscle_lengths_m(const HolzbaurArm& arm, HolzbaurData& data, con
 std::array<Eigen::MatrixXd, kHolzbaurDofs> moment_arm_derivatives(const HolzbaurArm& arm, HolzbaurData& data,
                                                                   const Eigen::VectorXd& q);
 
+// sum_i f_i d r_ij / dq_k (N m/rad), 5 x 5: the (dR^T/dq) f term of an
+// intrinsic joint stiffness (Liao eq. 5) for muscle forces f (N, one per muscle).
+Eigen::MatrixXd moment_arm_derivative_times_force(const HolzbaurArm& arm, HolzbaurData& data,
+                                                  const Eigen::VectorXd& q, const Eigen::VectorXd& force_N);
+
 // dL/dt = -R(q) qdot (m/s).
 Eigen::VectorXd lengthening_speeds_mps(const HolzbaurArm& arm, HolzbaurData& data, const Eigen::VectorXd& q,
                                        const Eigen::VectorXd& qdot);

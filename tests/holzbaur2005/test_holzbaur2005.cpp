@@ -574,3 +574,54 @@ TEST_CASE("holzbaur2005_simbody_mobilizers_consistent", "[holzbaur2005][engine]"
   CHECK(std::fabs(E1 - E0) < 1e-6 * std::max(1.0, std::fabs(E0)));
   CHECK(std::fabs(s1.getQ()[3] - q0[3]) > 1e-3);  // it moved
 }
+
+// f0m(q): fibre length from the muscle-tendon equilibrium at full activation
+// (file's Schutte curves); f0m = F0 f_A cos(alpha) <= F0.
+TEST_CASE("holzbaur2005_max_isometric_force_rule", "[holzbaur2005][statics]") {
+  const auto arm = arm16();
+  auto data = fesarm::make_holzbaur_data(*arm);
+  const auto& cv = arm->osim().curves;
+  REQUIRE(cv.present);
+  for (const Eigen::VectorXd& q : postures(8, 21)) {
+    Eigen::VectorXd lnorm;
+    const Eigen::VectorXd f = fesarm::max_isometric_force_N(*arm, data, q, &lnorm);
+    const Eigen::VectorXd L = fesarm::muscle_lengths_m(*arm, data, q);
+    for (int i = 0; i < arm->num_muscles(); ++i) {
+      const auto& mu = arm->muscle(i);
+      INFO(mu.name);
+      CHECK(f[i] >= 0.0);
+      CHECK(f[i] <= mu.max_isometric_force_N * 1.001);  // the natural spline of f_A overshoots 1 by < 0.1 %
+      // Equilibrium: tendon force = (active + passive) fibre force along the tendon.
+      const double lm = lnorm[i] * mu.optimal_fibre_length_m;
+      const double h = mu.optimal_fibre_length_m * std::sin(mu.pennation_angle_rad);
+      const double cosa = std::sqrt(lm * lm - h * h) / lm;
+      const double lt = L[i] - lm * cosa;
+      const double ft = cv.tendon_force_length((lt - mu.tendon_slack_length_m) / mu.tendon_slack_length_m);
+      const double fm = (cv.active_force_length(lnorm[i]) + cv.passive_force_length(lnorm[i])) * cosa;
+      if (ft > 1e-9) CHECK(ft == Approx(fm).margin(1e-6));
+      CHECK(f[i] == Approx(mu.max_isometric_force_N * std::max(0.0, cv.active_force_length(lnorm[i])) * cosa).margin(1e-9));
+    }
+  }
+  // A muscle at its optimal fibre length with a taut tendon is near F0 cos(alpha0).
+  const Eigen::VectorXd f0 = fesarm::max_isometric_force_N(*arm, data, Eigen::VectorXd::Zero(5));
+  CHECK(f0.maxCoeff() > 0.0);
+}
+
+TEST_CASE("holzbaur2005_dRT_dq_times_force", "[holzbaur2005][derivatives]") {
+  const auto arm = arm16();
+  auto data = fesarm::make_holzbaur_data(*arm);
+  Eigen::VectorXd q(5);
+  q << 0.5, 0.6, -0.4, 1.3, 0.2;
+  Eigen::VectorXd f = Eigen::VectorXd::LinSpaced(arm->num_muscles(), 10.0, 160.0);
+  const Eigen::MatrixXd K = fesarm::moment_arm_derivative_times_force(*arm, data, q, f);
+  const double h = 1e-6;
+  for (int k = 0; k < 5; ++k) {
+    Eigen::VectorXd qp = q, qm = q;
+    qp[k] += h; qm[k] -= h;
+    fesarm::compute_muscle_geometry(*arm, data, qp);
+    const Eigen::VectorXd tp = data.moment_arm_m.transpose() * f;
+    fesarm::compute_muscle_geometry(*arm, data, qm);
+    const Eigen::VectorXd tm = data.moment_arm_m.transpose() * f;
+    for (int j = 0; j < 5; ++j) CHECK(K(j, k) == Approx((tp[j] - tm[j]) / (2 * h)).margin(1e-4));
+  }
+}
