@@ -25,6 +25,10 @@ struct Jagodnik2010StudyConfig {
   int threads = 2;
   Eigen::Vector2d initial_kp_kd{1.0, 0.2};     // starting point, as the 2-parameter structure
   double gain_bound = 2.0;                     // gains in [-bound, bound]
+  // Start each structure from the optimum of the richest smaller structure
+  // already optimised in this study (2 -> 16 -> 24), as nested structures
+  // allow; otherwise from initial_kp_kd.
+  bool warm_start = false;
   SimulatedAnnealingSettings sa;
   CmaesSettings cmaes;
   int evaluation_tasks = 1000;
