@@ -55,6 +55,7 @@ Jagodnik2010StudyConfig read_jagodnik2010_study_config(const Config& c, const Mu
   s.initial_kp_kd << kpkd[0], kpkd[1];
   s.gain_bound = c.number("study.gain_bound", 2.0, 0.0, 100.0, true);
   s.warm_start = c.boolean("study.warm_start", false);
+  s.warm_start_sigma = c.number("study.warm_start_sigma", 0.025, 0.0, 1.0, true);
 
   s.sa.initial_temperature = c.number("sa.initial_temperature", 5.0, 0.0, 1e6, true);
   s.sa.rt = c.number("sa.rt", 0.9, 0.0, 1.0, true);
@@ -176,6 +177,7 @@ class Study {
       CmaesSettings s = cfg_.cmaes;
       s.seed = seed;
       s.max_evaluations = cmaes_budget;
+      if (start_gains) s.initial_sigma = cfg_.warm_start_sigma;  // stay near the warm start
       s.problem_name = problem;
       s.checkpoint.path = ckpt;
       s.progress = print_progress_to_stderr;
@@ -240,6 +242,7 @@ std::string problem_definition(const Jagodnik2010StudyConfig& cfg, const MuscleR
                                         {"success_band_deg", cfg.trial.success_band_deg}}},
                    {"study", toml::table{{"effort_weight_per_N", cfg.effort_weight_per_N},
                                          {"warm_start", cfg.warm_start},
+                                         {"warm_start_sigma", cfg.warm_start_sigma},
                                          {"gain_bound", cfg.gain_bound},
                                          {"optimiser", cfg.optimiser}}}}
     << "\n";

@@ -29,6 +29,7 @@ struct Jagodnik2010StudyConfig {
   // already optimised in this study (2 -> 16 -> 24), as nested structures
   // allow; otherwise from initial_kp_kd.
   bool warm_start = false;
+  double warm_start_sigma = 0.025;             // CMA-ES sigma0 of a warm-started run (fraction of range)
   SimulatedAnnealingSettings sa;
   CmaesSettings cmaes;
   int evaluation_tasks = 1000;
