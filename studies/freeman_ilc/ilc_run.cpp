@@ -18,9 +18,21 @@ std::string fmt(double x) {
 }
 }  // namespace
 
+std::string fnv1a_digest(const std::string& text) {
+  unsigned long long h = 1469598103934665603ull;
+  for (unsigned char ch : text) {
+    h ^= ch;
+    h *= 1099511628211ull;
+  }
+  char b[20];
+  std::snprintf(b, sizeof b, "%016llx", h);
+  return b;
+}
+
 std::string to_text(const IlcCheckpoint& c) {
   std::ostringstream o;
-  o << "fesarm_freeman_ilc_checkpoint 1\nnext_trial " << c.next_trial << "\nv " << c.v.size();
+  o << "fesarm_freeman_ilc_checkpoint 1\nconfig " << c.config_digest << "\nnext_trial " << c.next_trial
+    << "\nv " << c.v.size();
   for (Eigen::Index i = 0; i < c.v.size(); ++i) o << ' ' << fmt(c.v[i]);
   o << "\nrms_hand_error_mm " << c.rms_hand_error_mm.size();
   for (double x : c.rms_hand_error_mm) o << ' ' << fmt(x);
@@ -40,6 +52,7 @@ IlcCheckpoint checkpoint_from_text(const std::string& text, const std::string& s
   if (!(in >> word >> version) || word != "fesarm_freeman_ilc_checkpoint" || version != 1)
     throw bad("not a version-1 Freeman ILC checkpoint");
   IlcCheckpoint c;
+  if (!(in >> word >> c.config_digest) || word != "config") throw bad("bad config digest");
   if (!(in >> word >> c.next_trial) || word != "next_trial" || c.next_trial < 0) throw bad("bad next_trial");
   long n = 0;
   if (!(in >> word >> n) || word != "v" || n < 1) throw bad("bad v");
@@ -81,9 +94,13 @@ IlcCheckpoint run_ilc(const FreemanContext& ctx, const DiscreteModel& design, co
   IlcCheckpoint c;
   if (o.resume && fs::exists(ck_path)) {
     c = checkpoint_from_text(read_file(ck_path), ck_path);
+    if (c.config_digest != o.config_digest)
+      throw std::runtime_error("checkpoint '" + ck_path +
+                               "' was made with a different configuration; rerun with --fresh");
     if (c.v.size() != N) throw std::runtime_error("checkpoint '" + ck_path + "': input length does not match the config");
   } else {
     c.v = ref.q.col(1).head(N);  // v_0 = ϑf* (the feedback system alone)
+    c.config_digest = o.config_digest;
   }
   const IlcUpdate update(design, ctx.study.ilc, N);
   int done = 0;

@@ -16,6 +16,7 @@
 namespace fesarm {
 
 struct IlcCheckpoint {
+  std::string config_digest = "none";  // FNV-1a of the effective config + design model
   int next_trial = 0;
   Eigen::VectorXd v;
   std::vector<double> rms_hand_error_mm, rms_thf_error_deg;
@@ -41,7 +42,11 @@ struct IlcRunOptions {
   bool resume = true;         // continue from out_dir/checkpoint.txt if present
   int stop_after_trials = -1; // for tests: stop (as if killed) after this many trials of this run
   bool write_trials = true;
+  std::string config_digest = "none";  // a checkpoint with another digest is not resumed
 };
+
+// FNV-1a 64-bit digest (hex) of a text, stable across builds.
+std::string fnv1a_digest(const std::string& text);
 
 // Runs trials until settings.trials; returns the final checkpoint.
 IlcCheckpoint run_ilc(const FreemanContext& ctx, const DiscreteModel& design, const IlcRunOptions& options);

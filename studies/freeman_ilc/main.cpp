@@ -97,10 +97,21 @@ int main(int argc, char** argv) {
     const FreemanStudy s = read_freeman_study(config);
     namespace fs = std::filesystem;
     fs::create_directories(out_dir);
+    std::string config_text;
     {
       std::ostringstream t;
       t << "# effective configuration of fesarm_freeman (every default filled in)\n" << effective_config(s) << '\n';
-      write_file_atomically(out_dir + "/effective_config.toml", t.str());
+      config_text = t.str();
+      write_file_atomically(out_dir + "/effective_config.toml", config_text);
+    }
+    // The checkpoint digest ignores ilc.trials, so a finished run can be extended.
+    std::string digest_text;
+    {
+      FreemanStudy s0 = s;
+      s0.ilc.trials = 0;
+      std::ostringstream t;
+      t << "# effective configuration of fesarm_freeman (every default filled in)\n" << effective_config(s0) << '\n';
+      digest_text = t.str();
     }
     write_design(s, out_dir);
     const FreemanContext ctx(s);
@@ -128,6 +139,7 @@ int main(int argc, char** argv) {
       IlcRunOptions o;
       o.out_dir = out_dir + "/model_" + ratio_label(r);
       o.resume = !fresh;
+      o.config_digest = fnv1a_digest(digest_text + "\ndesign_ratio " + ratio_label(r));
       if (fresh && fs::exists(o.out_dir + "/checkpoint.txt")) fs::remove(o.out_dir + "/checkpoint.txt");
       const IlcCheckpoint c = run_ilc(ctx, dm, o);
       summary << r << ',' << m.bandwidth_Hz;

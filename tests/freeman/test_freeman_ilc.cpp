@@ -159,7 +159,9 @@ TEST_CASE("checkpoint: text round trip, truncation detected", "[freeman][checkpo
   c.rms_thf_error_deg = {0.1, 0.2};
   const IlcCheckpoint d = checkpoint_from_text(to_text(c), "mem");
   CHECK(d.next_trial == 2);
+  CHECK(d.config_digest == c.config_digest);
   CHECK(d.v == c.v);  // exact doubles
+  CHECK(fnv1a_digest("a") != fnv1a_digest("b"));
   CHECK(d.rms_hand_error_mm == c.rms_hand_error_mm);
   const std::string t = to_text(c);
   CHECK_THROWS_WITH(checkpoint_from_text(t.substr(0, t.size() - 6), "cut.txt"), Catch::Contains("cut.txt"));
@@ -173,6 +175,7 @@ TEST_CASE("nonlinear plant: ILC reduces the error; a resumed run is bit-identica
   IlcRunOptions straight;
   straight.out_dir = temp_dir("straight");
   straight.resume = false;
+  straight.config_digest = "abc";
   const IlcCheckpoint a = run_ilc(ctx, design, straight);
   REQUIRE(a.next_trial == 3);
   CHECK(a.rms_hand_error_mm[1] < a.rms_hand_error_mm[0]);
@@ -180,6 +183,7 @@ TEST_CASE("nonlinear plant: ILC reduces the error; a resumed run is bit-identica
   CHECK(a.rms_thf_error_deg[2] < 0.9 * a.rms_thf_error_deg[0]);
   IlcRunOptions part;
   part.out_dir = temp_dir("resumed");
+  part.config_digest = "abc";
   part.stop_after_trials = 2;  // "killed" after two trials
   const IlcCheckpoint b1 = run_ilc(ctx, design, part);
   CHECK(b1.next_trial == 2);
@@ -188,6 +192,9 @@ TEST_CASE("nonlinear plant: ILC reduces the error; a resumed run is bit-identica
   CHECK(b.next_trial == 3);
   CHECK(to_text(b) == to_text(a));
   CHECK(read_file(part.out_dir + "/trial_03.csv") == read_file(straight.out_dir + "/trial_03.csv"));
+  // a checkpoint made with another configuration is not resumed
+  part.config_digest = "other";
+  CHECK_THROWS_WITH(run_ilc(ctx, design, part), Catch::Contains("different configuration"));
   std::filesystem::remove_all(straight.out_dir);
   std::filesystem::remove_all(part.out_dir);
 }
