@@ -1,0 +1,144 @@
+#include "optimisation/ipopt_problem.h"
+
+#include <algorithm>
+#include <mutex>
+#include <cmath>
+#include <stdexcept>
+
+#include <coin/IpIpoptApplication.hpp>
+#include <coin/IpIpoptData.hpp>
+#include <coin/IpTNLP.hpp>
+
+namespace fesarm {
+namespace {
+
+using Ipopt::Index;
+using Ipopt::Number;
+
+class DenseTnlp : public Ipopt::TNLP {
+ public:
+  explicit DenseTnlp(const IpoptProblem& p) : p_(p) {}
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h, IndexStyleEnum& style) override {
+    n = static_cast<Index>(p_.x0.size());
+    m = static_cast<Index>(p_.g_lower.size());
+    nnz_jac = n * m;
+    nnz_h = 0;
+    style = C_STYLE;
+    return true;
+  }
+  bool get_bounds_info(Index n, Number* xl, Number* xu, Index m, Number* gl, Number* gu) override {
+    for (Index i = 0; i < n; ++i) { xl[i] = p_.x_lower(i); xu[i] = p_.x_upper(i); }
+    for (Index j = 0; j < m; ++j) { gl[j] = p_.g_lower(j); gu[j] = p_.g_upper(j); }
+    return true;
+  }
+  bool get_starting_point(Index n, bool init_x, Number* x, bool, Number*, Number*, Index, bool, Number*) override {
+    if (init_x) for (Index i = 0; i < n; ++i) x[i] = p_.x0(i);
+    return true;
+  }
+  bool eval_f(Index n, const Number* x, bool, Number& f) override {
+    f = p_.f(map(n, x));
+    return std::isfinite(f);
+  }
+  bool eval_grad_f(Index n, const Number* x, bool, Number* gf) override {
+    const Eigen::VectorXd g = p_.grad_f(map(n, x));
+    std::copy(g.data(), g.data() + n, gf);
+    return g.allFinite();
+  }
+  bool eval_g(Index n, const Number* x, bool, Index m, Number* g) override {
+    const Eigen::VectorXd v = p_.g(map(n, x));
+    if (v.size() != m) return false;
+    std::copy(v.data(), v.data() + m, g);
+    return v.allFinite();
+  }
+  bool eval_jac_g(Index n, const Number* x, bool, Index m, Index, Index* iRow, Index* jCol, Number* values) override {
+    if (!values) {
+      Index k = 0;
+      for (Index r = 0; r < m; ++r)
+        for (Index c = 0; c < n; ++c, ++k) { iRow[k] = r; jCol[k] = c; }
+      return true;
+    }
+    const Eigen::MatrixXd Jg = p_.jac_g(map(n, x));
+    Index k = 0;
+    for (Index r = 0; r < m; ++r)
+      for (Index c = 0; c < n; ++c, ++k) values[k] = Jg(r, c);
+    return Jg.allFinite();
+  }
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*, const Number*, Index m,
+                         const Number* g, const Number*, Number obj, const Ipopt::IpoptData* ip_data,
+                         Ipopt::IpoptCalculatedQuantities*) override {
+    out_.x = map(n, x);
+    out_.g = Eigen::Map<const Eigen::VectorXd>(g, m);
+    out_.objective = obj;
+    out_.iterations = ip_data ? static_cast<int>(ip_data->iter_count()) : 0;
+  }
+  IpoptOutcome out_;
+
+ private:
+  static Eigen::VectorXd map(Index n, const Number* x) { return Eigen::Map<const Eigen::VectorXd>(x, n); }
+  const IpoptProblem& p_;
+};
+
+}  // namespace
+
+std::string ipopt_status_name(int s) {
+  switch (s) {
+    case Ipopt::Solve_Succeeded: return "Solve_Succeeded";
+    case Ipopt::Solved_To_Acceptable_Level: return "Solved_To_Acceptable_Level";
+    case Ipopt::Infeasible_Problem_Detected: return "Infeasible_Problem_Detected";
+    case Ipopt::Search_Direction_Becomes_Too_Small: return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::Diverging_Iterates: return "Diverging_Iterates";
+    case Ipopt::User_Requested_Stop: return "User_Requested_Stop";
+    case Ipopt::Feasible_Point_Found: return "Feasible_Point_Found";
+    case Ipopt::Maximum_Iterations_Exceeded: return "Maximum_Iterations_Exceeded";
+    case Ipopt::Restoration_Failed: return "Restoration_Failed";
+    case Ipopt::Error_In_Step_Computation: return "Error_In_Step_Computation";
+    case Ipopt::Maximum_CpuTime_Exceeded: return "Maximum_CpuTime_Exceeded";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom: return "Not_Enough_Degrees_Of_Freedom";
+    case Ipopt::Invalid_Problem_Definition: return "Invalid_Problem_Definition";
+    case Ipopt::Invalid_Option: return "Invalid_Option";
+    case Ipopt::Invalid_Number_Detected: return "Invalid_Number_Detected";
+    case Ipopt::Unrecoverable_Exception: return "Unrecoverable_Exception";
+    case Ipopt::NonIpopt_Exception_Thrown: return "NonIpopt_Exception_Thrown";
+    case Ipopt::Insufficient_Memory: return "Insufficient_Memory";
+    case Ipopt::Internal_Error: return "Internal_Error";
+    default: return "Ipopt_status_" + std::to_string(s);
+  }
+}
+
+IpoptOutcome solve_with_ipopt(const IpoptProblem& problem, const IpoptSettings& settings) {
+  const auto n = problem.x0.size();
+  if (problem.x_lower.size() != n || problem.x_upper.size() != n || problem.g_lower.size() != problem.g_upper.size())
+    throw std::invalid_argument("ipopt_problem: inconsistent sizes");
+  // Debian's Ipopt 3.11 uses MUMPS, which is not thread-safe (concurrent
+  // solves abort in DMUMPS_LOAD_INIT): solves are serialised process-wide.
+  // This is the one piece of shared state, and it guards a library's.
+  static std::mutex mumps_mutex;
+  std::lock_guard<std::mutex> lock(mumps_mutex);
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  app->Options()->SetNumericValue("tol", settings.tol);
+  app->Options()->SetNumericValue("constr_viol_tol", settings.constr_viol_tol);
+  app->Options()->SetIntegerValue("max_iter", settings.max_iter);
+  app->Options()->SetIntegerValue("print_level", settings.print_level);
+  app->Options()->SetNumericValue("max_cpu_time", settings.max_cpu_time_s);
+  app->Options()->SetStringValue("hessian_approximation", "limited-memory");
+  app->Options()->SetStringValue("sb", "yes");  // no banner
+  IpoptOutcome out;
+  if (app->Initialize() != Ipopt::Solve_Succeeded) {
+    out.status = Ipopt::Invalid_Option;
+    out.status_name = ipopt_status_name(out.status);
+    return out;
+  }
+  Ipopt::SmartPtr<DenseTnlp> nlp = new DenseTnlp(problem);
+  const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
+  out = nlp->out_;
+  out.status = static_cast<int>(st);
+  out.status_name = ipopt_status_name(out.status);
+  out.success = st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level;
+  if (out.g.size() == problem.g_lower.size())
+    for (int j = 0; j < out.g.size(); ++j)
+      out.max_constraint_violation = std::max({out.max_constraint_violation, problem.g_lower(j) - out.g(j),
+                                               out.g(j) - problem.g_upper(j)});
+  return out;
+}
+
+}  // namespace fesarm

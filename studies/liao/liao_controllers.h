@@ -1,0 +1,60 @@
+#pragma once
+// The two controllers of Liao et al. sec. V:
+//  baseline (eq. 13): posture q_g of minimal gravitational potential energy
+//    along the null space, then alpha = argmin |alpha|^2 s.t. eq. (4), bounds;
+//  proposed (eq. 12): argmin over (alpha, q2) of |alpha|^2 s.t. eq. (4),
+//    bounds and the stability constraint.
+// Stability constraint (smooth form): K_sum is symmetric here (R = -dL/dq,
+// the gravity Hessian and d2p/dq2 are symmetric), so eq. (10) is
+// lambda_max(K_sum) < 0. We impose lambda_max(K_sum(alpha, q2)) <= -margin.
+// lambda_max is an analytic function of (alpha, q2) wherever it is simple,
+// with gradient v^T (dK/dx) v (v its unit eigenvector); dK/dx is taken by
+// central differences of K (the splined parameters are C2 in q2).
+#include <string>
+
+#include "optimisation/ipopt_problem.h"
+#include "studies/liao/liao_nullspace.h"
+#include "studies/liao/liao_stiffness.h"
+
+namespace fesarm {
+
+struct LiaoControllerSettings {
+  double stability_margin = 0.0;   // N m/rad, lambda_max <= -margin (paper: 0)
+  double initial_q2_rad = 50.0 * M_PI / 180.0;
+  double initial_alpha = 1e-4;     // 0.01 %
+  IpoptSettings ipopt;
+};
+
+struct LiaoSolution {
+  std::string controller;          // "baseline" or "proposed"
+  IpoptOutcome ipopt;              // status always reported
+  double q2_rad = 0;
+  Eigen::Matrix<double, 5, 1> q;
+  Eigen::VectorXd alpha;
+  double cost = 0;                 // |alpha|^2
+  double force_residual_Nm = 0;    // |eq. (4)| at the exact posture
+  double wall_time_s = 0;
+  LiaoPostureParams params;        // exact (posture solve) at q2
+  JointStiffness K;                // at the exact posture
+  StiffnessAnalysis analysis;
+};
+
+struct LiaoContext {
+  const HolzbaurArm* arm = nullptr;
+  LiaoTask task;
+  const LiaoNullSpace* null_space = nullptr;
+  std::vector<SrsMuscleParams> srs;
+};
+
+// q2 of minimal V along the null space (node scan + golden section on exact postures).
+double liao_min_potential_q2(const LiaoContext& ctx);
+
+// Activation problem at a fixed posture (eq. 13).
+LiaoSolution solve_liao_baseline(const LiaoContext& ctx, const LiaoControllerSettings& s, double q2_rad);
+// Eq. (12) over (alpha, q2) on the splined null space.
+LiaoSolution solve_liao_proposed(const LiaoContext& ctx, const LiaoControllerSettings& s);
+
+// Fills params/K/analysis/force residual of a solution at its q2 using exact parameters.
+void liao_finish_solution(const LiaoContext& ctx, LiaoSolution& sol);
+
+}  // namespace fesarm

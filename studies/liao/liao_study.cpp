@@ -1,0 +1,244 @@
+#include "studies/liao/liao_study.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "engine/atomic_file.h"
+#include "optimisation/parallel.h"
+
+namespace fesarm {
+namespace {
+constexpr double kDeg = M_PI / 180.0;
+
+Eigen::Vector3d vec3(const std::vector<double>& v) { return {v[0], v[1], v[2]}; }
+}  // namespace
+
+LiaoStudyConfig read_liao_study_config(const Config& c) {
+  LiaoStudyConfig s;
+  s.arm.osim_path = c.string("arm.osim_path", holzbaur2005_default_osim_path());
+  s.arm.body_mass_kg = c.number("arm.body_mass_kg", 70.0, 20.0, 200.0);
+  s.arm.fes_force_scale = c.number("arm.fes_force_scale", 0.5, 0.0, 1.0, true);
+  s.task.p_OE_L_m = vec3(c.numbers("task.target_m", std::vector<double>{0.0, 0.27, -0.05}, 3, -1.0, 1.0));
+  s.task.f_des_L_N = vec3(c.numbers("task.force_N", std::vector<double>{0.0, 0.0, 30.0}, 3, -500.0, 500.0));
+  s.task.tool_length_m = c.number("task.tool_length_m", 0.1, 0.0, 2.0, true);
+  s.task.p_TO_m = vec3(c.numbers("task.incisura_jugularis_in_thorax_m", std::vector<double>{0.0, 0.0, 0.0}, 3,
+                                 -0.5, 0.5));
+  s.task.target_is_tool_tip = c.boolean("task.target_is_tool_tip", false);
+  const double q2min = c.number("null_space.q2_min_deg", 0.0, -10.0, 180.0);
+  const double q2max = c.number("null_space.q2_max_deg", 90.0, -10.0, 180.0);
+  if (!(q2max > q2min)) c.fail("null_space.q2_max_deg", "must be greater than null_space.q2_min_deg");
+  s.task.q2_min_rad = q2min * kDeg;
+  s.task.q2_max_rad = q2max * kDeg;
+  s.null_space_nodes = static_cast<int>(c.integer("null_space.nodes", 91, 4, 2000));
+  s.gamma = c.number("stiffness.gamma", kCuiSrsGamma, 0.0, 1000.0, true);
+  s.tendon_uses_file_F0 = c.string("stiffness.tendon_force_scale", std::string("file"), {"file", "scaled"}) == "file";
+  s.controller.initial_q2_rad = c.number("proposed.initial_q2_deg", 50.0, -10.0, 180.0) * kDeg;
+  s.controller.initial_alpha = c.number("proposed.initial_alpha", 1e-4, 0.0, 1.0);
+  s.controller.stability_margin = c.number("proposed.stability_margin_Nm_per_rad", 0.0, 0.0, 1e4);
+  s.controller.ipopt.tol = c.number("ipopt.tol", 1e-8, 0.0, 1.0, true);
+  s.controller.ipopt.constr_viol_tol = c.number("ipopt.constr_viol_tol", 1e-8, 0.0, 1.0, true);
+  s.controller.ipopt.max_iter = static_cast<int>(c.integer("ipopt.max_iter", 500, 1, 100000));
+  s.controller.ipopt.max_cpu_time_s = c.number("ipopt.max_cpu_time_s", 60.0, 0.0, 1e5, true);
+  s.controller.ipopt.print_level = static_cast<int>(c.integer("ipopt.print_level", 0, 0, 12));
+  s.map.enabled = c.boolean("map.enabled", false);
+  s.map.lateral_m = c.numbers("map.lateral_m", std::vector<double>{0.0}, 0, -1.0, 1.0);
+  s.map.anterior_m = c.numbers("map.anterior_m", std::vector<double>{0.27}, 0, -1.0, 1.0);
+  s.map.vertical_m = c.numbers("map.vertical_m", std::vector<double>{-0.05}, 0, -1.0, 1.0);
+  s.map.force_N = c.numbers("map.force_N", std::vector<double>{30.0}, 0, 0.0, 500.0);
+  s.map.nodes = static_cast<int>(c.integer("map.null_space_nodes", 46, 4, 2000));
+  s.map.threads = static_cast<int>(c.integer("map.threads", 2, 1, 256));
+  s.plots = c.boolean("output.plots", true);
+  s.timing_repeats = static_cast<int>(c.integer("output.timing_repeats", 5, 0, 1000));
+  c.reject_unknown();
+  return s;
+}
+
+std::unique_ptr<LiaoRunContext> make_liao_run_context(const LiaoStudyConfig& cfg) {
+  auto rc = std::make_unique<LiaoRunContext>();
+  rc->arm = HolzbaurArm::load(cfg.arm);
+  rc->null_space = LiaoNullSpace::tabulate(*rc->arm, cfg.task, cfg.task.q2_min_rad, cfg.task.q2_max_rad,
+                                           cfg.null_space_nodes);
+  rc->ctx.arm = rc->arm.get();
+  rc->ctx.task = cfg.task;
+  rc->ctx.null_space = &rc->null_space;
+  rc->ctx.srs = liao_srs_params(*rc->arm, cfg.tendon_uses_file_F0);
+  for (auto& p : rc->ctx.srs) p.gamma = cfg.gamma;
+  return rc;
+}
+
+LiaoMapPoint liao_map_point(const LiaoStudyConfig& base, const Eigen::Vector3d& p, double force) {
+  LiaoMapPoint pt;
+  pt.p_OE_L_m = p;
+  pt.force_N = force;
+  LiaoStudyConfig cfg = base;
+  cfg.task.p_OE_L_m = p;
+  cfg.task.f_des_L_N = Eigen::Vector3d(0, 0, force);
+  cfg.null_space_nodes = base.map.nodes;
+  try {
+    auto rc = make_liao_run_context(cfg);
+    const LiaoSolution b = solve_liao_baseline(rc->ctx, cfg.controller, liao_min_potential_q2(rc->ctx));
+    if (!b.ipopt.success) {
+      pt.status = "baseline " + b.ipopt.status_name;
+      return pt;
+    }
+    pt.baseline_q2_deg = b.q2_rad / kDeg;
+    pt.baseline_cost = b.cost;
+    pt.baseline_lambda_max = b.analysis.eigenvalues(0);
+    pt.baseline_positive = b.analysis.positive_count;
+    const LiaoSolution s = solve_liao_proposed(rc->ctx, cfg.controller);
+    pt.proposed_status = s.ipopt.status_name;
+    if (s.ipopt.success) {
+      pt.proposed_q2_deg = s.q2_rad / kDeg;
+      pt.proposed_cost = s.cost;
+      pt.proposed_lambda_max = s.analysis.eigenvalues(0);
+    }
+    pt.status = "ok";
+  } catch (const std::exception& e) {
+    pt.status = e.what();
+  }
+  return pt;
+}
+
+namespace {
+
+std::string csv_quote(std::string s) {
+  for (char& ch : s)
+    if (ch == ',' || ch == '\n') ch = ';';
+  return s;
+}
+
+void write_solution_tables(const LiaoStudyResult& r, const LiaoRunContext& rc, const std::string& out) {
+  std::ostringstream sol, act, eig;
+  sol.precision(10); act.precision(10); eig.precision(10);
+  sol << "controller,ipopt_status,success,iterations,q2_deg,elv_angle_deg,shoulder_elv_deg,shoulder_rot_deg,"
+         "elbow_flexion_deg,pro_sup_deg,cost,force_residual_Nm,positive_eigenvalues,lambda_max,wall_time_s\n";
+  act << "muscle";
+  eig << "controller,index,eigenvalue,imag_abs,P_int,P_ext,v0,v1,v2,v3,v4\n";
+  for (const LiaoSolution* s : {&r.baseline, &r.proposed}) {
+    sol << s->controller << ',' << s->ipopt.status_name << ',' << (s->ipopt.success ? 1 : 0) << ','
+        << s->ipopt.iterations << ',' << s->q2_rad / kDeg;
+    for (int i = 0; i < 5; ++i) sol << ',' << s->q(i) / kDeg;
+    sol << ',' << s->cost << ',' << s->force_residual_Nm << ',' << s->analysis.positive_count << ','
+        << s->analysis.eigenvalues(0) << ',' << s->wall_time_s << '\n';
+    act << ',' << s->controller;
+    for (int i = 0; i < 5; ++i) {
+      eig << s->controller << ',' << i + 1 << ',' << s->analysis.eigenvalues(i) << ',' << s->analysis.max_imag(i)
+          << ',' << s->analysis.P_int(i) << ',' << s->analysis.P_ext(i);
+      for (int j = 0; j < 5; ++j) eig << ',' << s->analysis.eigenvectors(j, i);
+      eig << '\n';
+    }
+  }
+  act << '\n';
+  for (int i = 0; i < rc.arm->num_muscles(); ++i)
+    act << rc.arm->muscle(i).name << ',' << r.baseline.alpha(i) << ',' << r.proposed.alpha(i) << '\n';
+  write_file_atomically(out + "/solutions.csv", sol.str());
+  write_file_atomically(out + "/activations.csv", act.str());
+  write_file_atomically(out + "/eigen.csv", eig.str());
+}
+
+void write_null_space(const LiaoRunContext& rc, const std::string& out) {
+  std::ostringstream ns;
+  ns.precision(10);
+  ns << "q2_deg,elv_angle_deg,shoulder_elv_deg,shoulder_rot_deg,elbow_flexion_deg,pro_sup_deg,V_J,within_ranges";
+  for (const char* b : {"shoulder", "elbow", "endpoint"})
+    for (const char* a : {"x", "y", "z"}) ns << ',' << b << '_' << a << "_L_m";
+  ns << '\n';
+  const Eigen::Matrix3d R_LT = liao_R_TL().transpose();
+  const auto& nodes = rc.null_space.node_params();
+  for (std::size_t k = 0; k < nodes.size(); ++k) {
+    ns << rc.null_space.nodes()[k] / kDeg;
+    for (int i = 0; i < 5; ++i) ns << ',' << nodes[k].q(i) / kDeg;
+    ns << ',' << nodes[k].V_J << ',' << (rc.null_space.node_within_ranges()[k] ? 1 : 0);
+    const Eigen::VectorXd q = nodes[k].q;
+    HolzbaurData data = make_holzbaur_data(*rc.arm);
+    for (const char* body : {"humerus", "ulna", "endpoint"}) {
+      Eigen::Vector3d p;
+      try {
+        const Eigen::Vector3d p_T = std::string(body) == "endpoint" ? endpoint_position_m(*rc.arm, data, q)
+                                                                    : body_pose(*rc.arm, q, body).p_TB;
+        p = R_LT * (p_T - rc.ctx.task.p_TO_m);
+      } catch (const std::exception&) {
+        p.setConstant(NAN);
+      }
+      ns << ',' << p(0) << ',' << p(1) << ',' << p(2);
+    }
+    ns << '\n';
+  }
+  write_file_atomically(out + "/nullspace.csv", ns.str());
+}
+
+// Relative spline error of the eq. (4) right-hand side and f0m at the interval midpoints.
+double spline_error(const LiaoRunContext& rc) {
+  HolzbaurData data = make_holzbaur_data(*rc.arm);
+  const Eigen::Vector3d f = liao_force_in_thorax_N(rc.ctx.task);
+  double worst = 0;
+  const auto& q2 = rc.null_space.nodes();
+  for (std::size_t k = 0; k + 1 < q2.size(); k += 3) {
+    const double x = 0.5 * (q2[k] + q2[k + 1]);
+    const LiaoPostureParams s = rc.null_space.interpolate(x);
+    const LiaoPostureParams e = liao_exact_params(*rc.arm, data, rc.ctx.task, rc.null_space, x);
+    const Eigen::VectorXd bs = s.g_Nm + s.J_m.transpose() * f, be = e.g_Nm + e.J_m.transpose() * f;
+    worst = std::max(worst, (bs - be).norm() / std::max(be.norm(), 1e-9));
+    worst = std::max(worst, (s.R_m - e.R_m).norm() / e.R_m.norm());
+  }
+  return worst;
+}
+
+}  // namespace
+
+LiaoStudyResult run_liao_study(const LiaoStudyConfig& cfg, const std::string& out) {
+  std::filesystem::create_directories(out);
+  const auto t0 = std::chrono::steady_clock::now();
+  auto rc = make_liao_run_context(cfg);
+  LiaoStudyResult r;
+  r.table_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  write_null_space(*rc, out);
+  r.spline_max_rel_error = spline_error(*rc);
+  r.baseline = solve_liao_baseline(rc->ctx, cfg.controller, liao_min_potential_q2(rc->ctx));
+  r.proposed = solve_liao_proposed(rc->ctx, cfg.controller);
+  std::vector<double> times;
+  for (int i = 0; i < cfg.timing_repeats; ++i) times.push_back(solve_liao_proposed(rc->ctx, cfg.controller).wall_time_s);
+  if (!times.empty()) {
+    std::sort(times.begin(), times.end());
+    r.proposed_median_time_s = times[times.size() / 2];
+    r.proposed_max_time_s = times.back();
+  }
+  write_solution_tables(r, *rc, out);
+  if (cfg.map.enabled) {
+    std::vector<std::pair<Eigen::Vector3d, double>> pts;
+    for (double x : cfg.map.lateral_m)
+      for (double y : cfg.map.anterior_m)
+        for (double z : cfg.map.vertical_m)
+          for (double fN : cfg.map.force_N) pts.emplace_back(Eigen::Vector3d(x, y, z), fN);
+    r.map.resize(pts.size());
+    parallel_for(pts.size(), cfg.map.threads,
+                 [&](std::size_t i) { r.map[i] = liao_map_point(cfg, pts[i].first, pts[i].second); });
+    std::ostringstream m;
+    m.precision(8);
+    m << "x_m,y_m,z_m,force_N,status,baseline_q2_deg,baseline_cost,baseline_lambda_max,baseline_positive,"
+         "proposed_status,proposed_q2_deg,proposed_cost,proposed_lambda_max\n";
+    for (const LiaoMapPoint& p : r.map)
+      m << p.p_OE_L_m(0) << ',' << p.p_OE_L_m(1) << ',' << p.p_OE_L_m(2) << ',' << p.force_N << ','
+        << csv_quote(p.status) << ',' << p.baseline_q2_deg << ',' << p.baseline_cost << ','
+        << p.baseline_lambda_max << ',' << p.baseline_positive << ',' << p.proposed_status << ','
+        << p.proposed_q2_deg << ',' << p.proposed_cost << ',' << p.proposed_lambda_max << '\n';
+    write_file_atomically(out + "/map.csv", m.str());
+  }
+  std::ostringstream s;
+  s.precision(8);
+  s << "spline_max_relative_error = " << r.spline_max_rel_error << "\n";
+  s << "null_space_table_time_s = " << r.table_time_s << "\n";
+  s << "proposed_solve_time_s_median = " << r.proposed_median_time_s << "\n";
+  s << "proposed_solve_time_s_max = " << r.proposed_max_time_s << "\n";
+  s << "timing_repeats = " << cfg.timing_repeats << "\n";
+  s << "null_space_q2_deg = [" << rc->null_space.q2_min() / kDeg << ", " << rc->null_space.q2_max() / kDeg << "]\n";
+  write_file_atomically(out + "/summary.toml", s.str());
+  return r;
+}
+
+}  // namespace fesarm

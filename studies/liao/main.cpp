@@ -1,0 +1,70 @@
+// fesarm_liao CONFIG --out DIR [--set key=value]...
+// Liao et al. stability-constrained FES force control ("pushing with a
+// stick") on the Holzbaur arm: baseline and proposed controllers, K_sum
+// eigenvalues and projections, optional stability map, figures.
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+
+#include "engine/atomic_file.h"
+#include "studies/liao/liao_study.h"
+
+namespace {
+
+void print_solution(const fesarm::LiaoSolution& s) {
+  std::printf("%-9s ipopt=%s iter=%d q2=%.2f deg cost=%.4f |eq4|=%.2e N m, %.3f s\n", s.controller.c_str(),
+              s.ipopt.status_name.c_str(), s.ipopt.iterations, s.q2_rad * 180 / M_PI, s.cost, s.force_residual_Nm,
+              s.wall_time_s);
+  std::printf("          eig(K_sum) =");
+  for (int i = 0; i < 5; ++i) std::printf(" %.3f", s.analysis.eigenvalues(i));
+  std::printf("  (positive: %d)\n", s.analysis.positive_count);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Liao et al. stability-constrained FES force control (pushing with a stick)"};
+  std::string config_path, out_dir;
+  std::vector<std::string> sets;
+  app.add_option("config", config_path, "TOML config")->required();
+  app.add_option("--out", out_dir, "output directory")->required();
+  app.add_option("--set", sets, "override key=value (TOML value)");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    const fesarm::Config config = fesarm::Config::from_file(config_path, sets);
+    const fesarm::LiaoStudyConfig cfg = fesarm::read_liao_study_config(config);
+    const fesarm::LiaoStudyResult r = fesarm::run_liao_study(cfg, out_dir);
+    std::string cmd = "fesarm_liao " + config_path + " --out " + out_dir;
+    for (const auto& s : sets) cmd += " --set " + s;
+    fesarm::write_file_atomically(out_dir + "/command.txt", cmd + "\n");
+    std::ostringstream eff;
+    eff << config.table() << "\n";
+    fesarm::write_file_atomically(out_dir + "/effective_config.toml", eff.str());
+    print_solution(r.baseline);
+    print_solution(r.proposed);
+    std::printf("null-space table %.3f s; proposed solve median %.3f s, max %.3f s\n", r.table_time_s,
+                r.proposed_median_time_s, r.proposed_max_time_s);
+    std::printf("spline max relative error (eq. 4 rhs, R) at midpoints: %.2e\n", r.spline_max_rel_error);
+    int rc = 0;
+    for (const fesarm::LiaoSolution* s : {&r.baseline, &r.proposed})
+      if (!s->ipopt.success) {
+        std::fprintf(stderr, "fesarm_liao: %s controller FAILED: Ipopt status %s (%d); its numbers are not a result\n",
+                     s->controller.c_str(), s->ipopt.status_name.c_str(), s->ipopt.status);
+        rc = 2;
+      }
+    if (cfg.plots) {
+      const std::string cmdline = std::string("/usr/bin/python3 ") + FESARM_LIAO_SCRIPT + " " + out_dir;
+      if (std::system(cmdline.c_str()) != 0) std::fprintf(stderr, "fesarm_liao: plotting failed\n");
+    }
+    return rc;
+  } catch (const fesarm::ConfigError& e) {
+    std::fprintf(stderr, "fesarm_liao: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "fesarm_liao: %s\n", e.what());
+    return 1;
+  }
+}

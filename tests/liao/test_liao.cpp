@@ -1,0 +1,203 @@
+// Liao stability study (issue 5): SRS/tendon stiffness, the stiffness terms
+// of eqs. (5) and (8) against finite differences of the static torque
+// balance, the null-space posture, the Ipopt controllers and config errors.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "arm_models/holzbaur2005/muscle_geometry.h"
+#include "studies/liao/liao_study.h"
+
+using namespace fesarm;
+
+namespace {
+
+std::shared_ptr<const HolzbaurArm> test_arm() {
+  static std::shared_ptr<const HolzbaurArm> arm = [] {
+    HolzbaurArmOptions o;
+    o.osim_path = holzbaur2005_default_osim_path();
+    return HolzbaurArm::load(o);
+  }();
+  return arm;
+}
+
+Eigen::Matrix<double, 5, 1> test_q() {
+  Eigen::Matrix<double, 5, 1> q;
+  q << 0.9, 0.5, -0.3, 1.4, 0.2;
+  return q;
+}
+
+double rel(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return (a - b).norm() / std::max(b.norm(), 1e-12); }
+
+// Central-difference Jacobian of a torque function of q.
+template <class F>
+Matrix5d fd_jacobian(F tau, const Eigen::Matrix<double, 5, 1>& q0, double h = 1e-6) {
+  Matrix5d K;
+  for (int k = 0; k < 5; ++k) {
+    Eigen::Matrix<double, 5, 1> qp = q0, qm = q0;
+    qp(k) += h;
+    qm(k) -= h;
+    K.col(k) = (tau(qp) - tau(qm)) / (2 * h);
+  }
+  return K;
+}
+
+}  // namespace
+
+TEST_CASE("liao_srs_series_stiffness_and_zajac_tendon", "[liao]") {
+  SrsMuscleParams p{400.0, 0.1, 0.2};
+  // eq. (7): k_m = gamma f / L0
+  CHECK(srs_fibre_stiffness_N_per_m(p, 100.0) == Approx(23.4 * 100.0 / 0.1));
+  // eq. (6): series combination, 0 at zero force, below both springs
+  const double km = srs_fibre_stiffness_N_per_m(p, 100.0), kt = tendon_stiffness_N_per_m(p, 100.0);
+  double dk = 0;
+  const double k = srs_muscle_tendon_stiffness_N_per_m(p, 100.0, &dk);
+  CHECK(k == Approx(km * kt / (km + kt)));
+  CHECK(k < std::min(km, kt));
+  CHECK(srs_muscle_tendon_stiffness_N_per_m(p, 0.0) == 0.0);
+  const double h = 1e-4;
+  CHECK(dk == Approx((srs_muscle_tendon_stiffness_N_per_m(p, 100.0 + h) -
+                      srs_muscle_tendon_stiffness_N_per_m(p, 100.0 - h)) / (2 * h)).epsilon(1e-6));
+  // tendon: secant slopes of the Zajac table within 12 %, linear slope 37.5 at high force
+  const auto& t = zajac_tendon_table();
+  for (std::size_t i = 2; i < t.size(); ++i) {
+    const double secant = (t[i].second - t[i - 1].second) / (t[i].first - t[i - 1].first);
+    CHECK(zajac_tendon_normalised_stiffness(0.5 * (t[i].second + t[i - 1].second)) == Approx(secant).epsilon(0.12));
+  }
+  CHECK(zajac_tendon_normalised_stiffness(1.0) == Approx(37.5).epsilon(0.01));
+  CHECK(tendon_stiffness_N_per_m(p, 400.0) == Approx(400.0 / 0.2 * 37.5).epsilon(0.01));
+}
+
+TEST_CASE("liao_stiffness_terms_match_fd_of_torque_balance", "[liao]") {
+  const auto arm = test_arm();
+  HolzbaurData data = make_holzbaur_data(*arm);
+  const Eigen::Matrix<double, 5, 1> q0 = test_q();
+  const LiaoPostureParams p = liao_posture_params(*arm, data, q0);
+  const auto srs = liao_srs_params(*arm);
+  Eigen::VectorXd alpha = Eigen::VectorXd::LinSpaced(arm->num_muscles(), 0.05, 0.6);
+  const Eigen::Vector3d f_des(3.0, 30.0, -5.0);
+  const double l = 0.1;
+  const JointStiffness K = liao_joint_stiffness(p, srs, alpha, f_des, l);
+  const Eigen::VectorXd f = liao_muscle_forces_N(p, alpha);
+  // (dR/dq)^T f: torque R(q)^T f at fixed fibre forces
+  const Matrix5d Km = fd_jacobian([&](const Eigen::Matrix<double, 5, 1>& q) {
+    compute_muscle_geometry(*arm, data, Eigen::VectorXd(q));
+    return Eigen::Matrix<double, 5, 1>(data.moment_arm_m.transpose() * f);
+  }, q0);
+  CHECK(rel(K.moment, Km) < 1e-6);
+  // -dg/dq: the torque -g(q)
+  const Matrix5d Kg = fd_jacobian([&](const Eigen::Matrix<double, 5, 1>& q) {
+    return Eigen::Matrix<double, 5, 1>(gravity_torque_Nm(*arm, data, Eigen::VectorXd(q)));
+  }, q0);
+  CHECK(rel(K.gravity, Kg) < 1e-6);
+  // -(dJ^T/dq) f_des: the reaction torque -J(q)^T f_des
+  const Matrix5d Kj = fd_jacobian([&](const Eigen::Matrix<double, 5, 1>& q) {
+    return Eigen::Matrix<double, 5, 1>(-endpoint_jacobian(*arm, data, Eigen::VectorXd(q)).transpose() * f_des);
+  }, q0);
+  CHECK(rel(K.jacobian, Kj) < 1e-6);
+  // -R^T K_SRS R: torque of the muscle forces f + K_SRS (L(q) - L(q0)) through R(q0)
+  const Eigen::VectorXd L0 = muscle_lengths_m(*arm, data, Eigen::VectorXd(q0));
+  const Eigen::VectorXd k = liao_srs_stiffness_N_per_m(srs, f);
+  const Matrix5d Ks = fd_jacobian([&](const Eigen::Matrix<double, 5, 1>& q) {
+    const Eigen::VectorXd df = k.cwiseProduct(muscle_lengths_m(*arm, data, Eigen::VectorXd(q)) - L0);
+    return Eigen::Matrix<double, 5, 1>(p.R_m.transpose() * (f + df));
+  }, q0);
+  CHECK(rel(K.srs, Ks) < 1e-6);
+  CHECK(K.srs.trace() < 0);  // restoring
+  // J^T K_tool J: the tool pivot adds endpoint force K_tool (p(q) - p(q0))
+  const Eigen::Vector3d p0 = endpoint_position_m(*arm, data, Eigen::VectorXd(q0));
+  const Eigen::Matrix3d Kt = liao_tool_stiffness_N_per_m(f_des, l);
+  const Matrix5d Ktool = fd_jacobian([&](const Eigen::Matrix<double, 5, 1>& q) {
+    return Eigen::Matrix<double, 5, 1>(p.J_m.transpose() * Kt * (endpoint_position_m(*arm, data, Eigen::VectorXd(q)) - p0));
+  }, q0);
+  CHECK(rel(K.tool, Ktool) < 1e-6);
+  // eq. (9): diag(|f|/l, |f|/l, 0) for f along z of Liao's frame
+  const Eigen::Matrix3d R_TL = liao_R_TL();
+  const Eigen::Matrix3d Kz = R_TL.transpose() * liao_tool_stiffness_N_per_m(R_TL * Eigen::Vector3d(0, 0, 30), 0.1) * R_TL;
+  CHECK((Kz - Eigen::Vector3d(300, 300, 0).asDiagonal().toDenseMatrix()).norm() < 1e-9);
+  // K_sum is symmetric (used by the smooth stability constraint)
+  CHECK((K.sum() - K.sum().transpose()).norm() < 1e-6 * K.sum().norm());
+  // eq. (15): eigenvalue = P_int + P_ext
+  const StiffnessAnalysis a = analyse_stiffness(K);
+  for (int i = 0; i < 5; ++i) CHECK(a.P_int(i) + a.P_ext(i) == Approx(a.eigenvalues(i)).margin(1e-8));
+}
+
+TEST_CASE("liao_null_space_posture_satisfies_task", "[liao]") {
+  const auto arm = test_arm();
+  HolzbaurData data = make_holzbaur_data(*arm);
+  LiaoTask task;
+  const LiaoNullSpace ns = LiaoNullSpace::tabulate(*arm, task, 30 * M_PI / 180, 60 * M_PI / 180, 7);
+  REQUIRE(ns.nodes().size() == 7);
+  const Eigen::Vector3d target = liao_target_in_thorax_m(task);
+  CHECK((target - Eigen::Vector3d(0.27, -0.05, 0.0)).norm() < 1e-12);  // R_TL map, origin at O
+  for (std::size_t k = 0; k < ns.nodes().size(); ++k) {
+    const Eigen::VectorXd q = ns.node_params()[k].q;
+    CHECK((endpoint_position_m(*arm, data, q) - target).norm() < 1e-9);
+    CHECK(std::abs(palm_normal(*arm, data, q)(1)) < 1e-9);  // palm vertical
+    CHECK(q(1) == Approx(ns.nodes()[k]).margin(1e-12));
+  }
+  // exact evaluation between nodes and the spline agree closely at mid-range
+  const double x = 45.5 * M_PI / 180;
+  const LiaoPostureParams e = liao_exact_params(*arm, data, task, ns, x);
+  CHECK((e.q - ns.interpolate(x).q).norm() < 1e-2);
+  // an unreachable target is reported, not tabulated
+  LiaoTask far = task;
+  far.p_OE_L_m = Eigen::Vector3d(0, 1.5, 0);
+  CHECK_THROWS_WITH(LiaoNullSpace::tabulate(*arm, far, 0.3, 1.0, 5), Catch::Contains("out of reach"));
+}
+
+TEST_CASE("liao_controllers_satisfy_force_equality_and_stability", "[liao]") {
+  LiaoStudyConfig cfg;
+  cfg.arm.osim_path = holzbaur2005_default_osim_path();
+  cfg.task.q2_min_rad = 0;
+  cfg.task.q2_max_rad = M_PI / 2;
+  cfg.null_space_nodes = 46;
+  cfg.controller.stability_margin = 0.05;
+  auto rc = make_liao_run_context(cfg);
+  const double qg = liao_min_potential_q2(rc->ctx);
+  const LiaoSolution b = solve_liao_baseline(rc->ctx, cfg.controller, qg);
+  REQUIRE(b.ipopt.success);
+  CHECK(b.force_residual_Nm < 1e-5);  // eq. (4) at the exact posture
+  CHECK(b.alpha.minCoeff() >= -1e-8);
+  CHECK(b.alpha.maxCoeff() <= 1 + 1e-8);
+  const LiaoSolution s = solve_liao_proposed(rc->ctx, cfg.controller);
+  REQUIRE(s.ipopt.success);
+  CHECK(s.force_residual_Nm < 1e-3);  // at the exact posture (the optimiser used the spline)
+  CHECK(s.analysis.eigenvalues(0) < 0);
+  CHECK(s.analysis.positive_count == 0);
+  CHECK(s.analysis.eigenvalues(0) <= -0.05 + 0.02);  // margin (spline vs exact)
+}
+
+TEST_CASE("liao_infeasible_task_reports_ipopt_status", "[liao]") {
+  LiaoStudyConfig cfg;
+  cfg.arm.osim_path = holzbaur2005_default_osim_path();
+  cfg.task.f_des_L_N = Eigen::Vector3d(0, 0, 3000.0);  // far beyond the muscles
+  cfg.task.q2_min_rad = 30 * M_PI / 180;
+  cfg.task.q2_max_rad = 60 * M_PI / 180;
+  cfg.null_space_nodes = 7;
+  cfg.controller.ipopt.max_iter = 200;
+  auto rc = make_liao_run_context(cfg);
+  const LiaoSolution b = solve_liao_baseline(rc->ctx, cfg.controller, 45 * M_PI / 180);
+  CHECK_FALSE(b.ipopt.success);
+  CHECK(b.ipopt.status_name != "Solve_Succeeded");
+  CHECK(b.ipopt.status_name != "Solved_To_Acceptable_Level");
+  CHECK(b.force_residual_Nm > 1.0);
+  INFO(b.ipopt.status_name);
+  const LiaoSolution s = solve_liao_proposed(rc->ctx, cfg.controller);
+  CHECK_FALSE(s.ipopt.success);
+}
+
+TEST_CASE("liao_config_errors_name_key_and_value", "[liao]") {
+  const std::string good = "[task]\ntool_length_m = 0.1\n";
+  CHECK_NOTHROW(read_liao_study_config(Config::from_string(good, "t.toml")));
+  CHECK_THROWS_WITH(read_liao_study_config(Config::from_string("[task]\ntool_lenght_m = 0.1\n", "t.toml")),
+                    Catch::Contains("tool_lenght_m"));
+  CHECK_THROWS_WITH(read_liao_study_config(Config::from_string("[task]\ntool_length_m = -1.0\n", "t.toml")),
+                    Catch::Contains("task.tool_length_m") && Catch::Contains("-1") && Catch::Contains("t.toml"));
+  CHECK_THROWS_WITH(read_liao_study_config(Config::from_string("[stiffness]\ntendon_force_scale = \"half\"\n", "t.toml")),
+                    Catch::Contains("tendon_force_scale"));
+  CHECK_THROWS_WITH(read_liao_study_config(Config::from_string("[task]\ntarget_m = [0.0, 0.27]\n", "t.toml")),
+                    Catch::Contains("task.target_m"));
+  CHECK_THROWS_WITH(read_liao_study_config(Config::from_string("[null_space]\nq2_min_deg = 50.0\nq2_max_deg = 40.0\n", "t.toml")),
+                    Catch::Contains("q2_max_deg"));
+}
