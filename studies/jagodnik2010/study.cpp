@@ -6,6 +6,10 @@
 #include <filesystem>
 #include <sstream>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include "engine/atomic_file.h"
 #include "engine/trajectory.h"
 #include "optimisation/random.h"
@@ -270,6 +274,31 @@ void require_same_problem(const fs::path& file, const std::string& now) {
   }
 }
 
+// An exclusive lock on DIR/.lock for the life of the process: two studies
+// writing the same checkpoints would corrupt each other's runs.
+class DirectoryLock {
+ public:
+  explicit DirectoryLock(const fs::path& dir) : path_((dir / ".lock").string()) {
+    fd_ = ::open(path_.c_str(), O_CREAT | O_RDWR, 0644);
+    if (fd_ < 0) throw std::runtime_error("cannot create lock file '" + path_ + "'");
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd_);
+      throw ConfigError("another fesarm process is using the output directory '" + dir.string() +
+                        "' (lock " + path_ + "); wait for it or choose another --out");
+    }
+  }
+  ~DirectoryLock() {
+    ::flock(fd_, LOCK_UN);
+    ::close(fd_);
+  }
+  DirectoryLock(const DirectoryLock&) = delete;
+  DirectoryLock& operator=(const DirectoryLock&) = delete;
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+};
+
 }  // namespace
 
 int run_jagodnik2010_study(const std::string& config_path, const std::string& out_dir,
@@ -281,6 +310,7 @@ int run_jagodnik2010_study(const std::string& config_path, const std::string& ou
   const Jagodnik2010StudyConfig cfg = read_jagodnik2010_study_config(config, registry);
   const fs::path out(out_dir);
   fs::create_directories(out);
+  const DirectoryLock lock(out);
   require_same_problem(out / "problem.toml", problem_definition(cfg, registry));
   fs::remove(out / "report.md");  // only a finished study has a report
   install_stop_signal_handlers();

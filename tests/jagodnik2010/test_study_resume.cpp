@@ -102,6 +102,27 @@ TEST_CASE("the study resumes after kill -9 and SIGTERM with identical results", 
     CHECK(fesarm::read_file(out + "/table4.csv") == t4);
     CHECK(fesarm::read_file(out + "/gains.csv") == gains);
   }
+  // A second process on the same output directory is refused while the first runs.
+  {
+    std::fflush(nullptr);
+    const pid_t pid = ::fork();
+    REQUIRE(pid >= 0);
+    if (pid == 0) {
+      ::freopen("/dev/null", "w", stdout);
+      ::freopen("/dev/null", "w", stderr);
+      const std::string out = dir + "/busy";
+      ::execl(FESARM_BINARY, FESARM_BINARY, "jagodnik2010", cfg.c_str(), "--out", out.c_str(), (char*)nullptr);
+      ::_exit(127);
+    }
+    for (int i = 0; i < 400 && !fs::exists(dir + "/busy/.lock"); ++i) ::usleep(25000);
+    ::usleep(200000);
+    const std::string second = std::string(FESARM_BINARY) + " jagodnik2010 " + cfg + " --out " + dir +
+                               "/busy > /dev/null 2> " + dir + "/busy_err.txt";
+    CHECK(WEXITSTATUS(std::system(second.c_str())) == 2);
+    CHECK_THAT(fesarm::read_file(dir + "/busy_err.txt"), Catch::Contains("another fesarm process"));
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, nullptr, 0);
+  }
   // A changed problem is refused for the same output directory.
   const std::string cmd = std::string(FESARM_BINARY) + " jagodnik2010 " + cfg + " --out " + dir +
                           "/straight --set muscle.constants.fl_width=0.6 > /dev/null 2> " + dir + "/err.txt";
