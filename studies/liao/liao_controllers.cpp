@@ -86,6 +86,7 @@ LiaoSolution solve_liao_proposed(const LiaoContext& ctx, const LiaoControllerSet
   prob.x_upper = Eigen::VectorXd::Ones(n);
   prob.x_lower(m) = ns.q2_min();
   prob.x_upper(m) = ns.q2_max();
+  if (s.fix_q2) prob.x_lower(m) = prob.x_upper(m) = s.initial_q2_rad;
   prob.x0 = Eigen::VectorXd::Constant(n, s.initial_alpha);
   prob.x0(m) = s.initial_q2_rad;
   prob.g_lower = Eigen::VectorXd::Zero(kHolzbaurDofs + 1);

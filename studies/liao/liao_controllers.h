@@ -22,6 +22,7 @@ struct LiaoControllerSettings {
   double stability_margin = 0.0;   // N m/rad, lambda_max <= -margin (paper: 0)
   double initial_q2_rad = 50.0 * M_PI / 180.0;
   double initial_alpha = 1e-4;     // 0.01 %
+  bool fix_q2 = false;             // true: q2 = initial_q2_rad (stable activations at one posture)
   IpoptSettings ipopt;
 };
 

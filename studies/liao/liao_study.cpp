@@ -38,6 +38,8 @@ LiaoStudyConfig read_liao_study_config(const Config& c) {
   s.gamma = c.number("stiffness.gamma", kCuiSrsGamma, 0.0, 1000.0, true);
   s.tendon_uses_file_F0 = c.string("stiffness.tendon_force_scale", std::string("file"), {"file", "scaled"}) == "file";
   s.controller.initial_q2_rad = c.number("proposed.initial_q2_deg", 50.0, -10.0, 180.0) * kDeg;
+  s.proposed_starts_deg = c.numbers("proposed.extra_starts_deg", std::vector<double>{}, 0, -10.0, 180.0);
+  s.proposed_starts_deg.insert(s.proposed_starts_deg.begin(), s.controller.initial_q2_rad / kDeg);
   s.controller.initial_alpha = c.number("proposed.initial_alpha", 1e-4, 0.0, 1.0);
   s.controller.stability_margin = c.number("proposed.stability_margin_Nm_per_rad", 0.0, 0.0, 1e4);
   s.controller.ipopt.tol = c.number("ipopt.tol", 1e-8, 0.0, 1.0, true);
@@ -53,6 +55,7 @@ LiaoStudyConfig read_liao_study_config(const Config& c) {
   s.map.nodes = static_cast<int>(c.integer("map.null_space_nodes", 46, 4, 2000));
   s.map.threads = static_cast<int>(c.integer("map.threads", 2, 1, 256));
   s.plots = c.boolean("output.plots", true);
+  s.scan_step_deg = c.number("output.scan_step_deg", 4.0, 0.0, 90.0);
   s.timing_repeats = static_cast<int>(c.integer("output.timing_repeats", 5, 0, 1000));
   c.reject_unknown();
   return s;
@@ -201,6 +204,21 @@ LiaoStudyResult run_liao_study(const LiaoStudyConfig& cfg, const std::string& ou
   r.spline_max_rel_error = spline_error(*rc);
   r.baseline = solve_liao_baseline(rc->ctx, cfg.controller, liao_min_potential_q2(rc->ctx));
   r.proposed = solve_liao_proposed(rc->ctx, cfg.controller);
+  {
+    // further starts (local minima, paper sec. IV-A): the lowest-cost successful solve is reported
+    std::ostringstream st;
+    st.precision(8);
+    st << "start_q2_deg,ipopt_status,q2_deg,cost,lambda_max\n";
+    for (std::size_t i = 0; i < cfg.proposed_starts_deg.size(); ++i) {
+      LiaoControllerSettings c = cfg.controller;
+      c.initial_q2_rad = cfg.proposed_starts_deg[i] * kDeg;
+      const LiaoSolution s = i == 0 ? r.proposed : solve_liao_proposed(rc->ctx, c);
+      st << cfg.proposed_starts_deg[i] << ',' << s.ipopt.status_name << ',' << s.q2_rad / kDeg << ',' << s.cost
+         << ',' << s.analysis.eigenvalues(0) << '\n';
+      if (s.ipopt.success && (!r.proposed.ipopt.success || s.cost < r.proposed.cost)) r.proposed = s;
+    }
+    write_file_atomically(out + "/proposed_starts.csv", st.str());
+  }
   std::vector<double> times;
   for (int i = 0; i < cfg.timing_repeats; ++i) times.push_back(solve_liao_proposed(rc->ctx, cfg.controller).wall_time_s);
   if (!times.empty()) {
@@ -209,6 +227,25 @@ LiaoStudyResult run_liao_study(const LiaoStudyConfig& cfg, const std::string& ou
     r.proposed_max_time_s = times.back();
   }
   write_solution_tables(r, *rc, out);
+  if (cfg.scan_step_deg > 0) {
+    // Diagnostic: minimal cost with and without the stability constraint at fixed postures.
+    std::ostringstream sc;
+    sc.precision(8);
+    sc << "q2_deg,unconstrained_status,unconstrained_cost,unconstrained_lambda_max,stable_status,stable_cost,"
+          "stable_lambda_max\n";
+    for (double q2 = rc->null_space.q2_min(); q2 <= rc->null_space.q2_max() + 1e-9; q2 += cfg.scan_step_deg * kDeg) {
+      const LiaoSolution b = solve_liao_baseline(rc->ctx, cfg.controller, q2);
+      LiaoControllerSettings fixed = cfg.controller;
+      fixed.fix_q2 = true;
+      fixed.initial_q2_rad = q2;
+      const LiaoSolution st = solve_liao_proposed(rc->ctx, fixed);
+      sc << q2 / kDeg << ',' << b.ipopt.status_name << ',' << (b.ipopt.success ? b.cost : NAN) << ','
+         << (b.ipopt.success ? b.analysis.eigenvalues(0) : NAN) << ',' << st.ipopt.status_name << ','
+         << (st.ipopt.success ? st.cost : NAN) << ',' << (st.ipopt.success ? st.analysis.eigenvalues(0) : NAN)
+         << '\n';
+    }
+    write_file_atomically(out + "/scan_q2.csv", sc.str());
+  }
   if (cfg.map.enabled) {
     std::vector<std::pair<Eigen::Vector3d, double>> pts;
     for (double x : cfg.map.lateral_m)

@@ -25,9 +25,11 @@ struct LiaoStudyConfig {
   double gamma = kCuiSrsGamma;
   bool tendon_uses_file_F0 = true;
   LiaoControllerSettings controller;
+  std::vector<double> proposed_starts_deg{50.0};  // best successful start is reported
   LiaoMapSettings map;
   bool plots = true;
-  int timing_repeats = 5;  // proposed solves timed (median reported)
+  int timing_repeats = 5;
+  double scan_step_deg = 4.0;  // cost of stability vs q2 (0: off)  // proposed solves timed (median reported)
 };
 
 // Throws ConfigError naming file/key/value; rejects unknown keys.

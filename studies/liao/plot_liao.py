@@ -70,6 +70,21 @@ ax[1].set_xlabel("eigenvector index (descending eigenvalue)")
 fig.tight_layout()
 fig.savefig(os.path.join(out, "fig4_projections.png"), dpi=120)
 
+# Diagnostic: cost of force control with/without stability at fixed q2
+sp = os.path.join(out, "scan_q2.csv")
+if os.path.exists(sp):
+    sc = rows("scan_q2.csv")
+    fig, ax = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    q = [float(r["q2_deg"]) for r in sc]
+    ax[0].plot(q, [float(r["unconstrained_cost"]) for r in sc], "o-", color="0.5", label="eq. (13) at q2 (no stability)")
+    ax[0].plot(q, [float(r["stable_cost"]) for r in sc], "s-", color="C3", label="eq. (12) with q2 fixed (stable)")
+    ax[0].set_ylabel("cost |alpha|^2"); ax[0].legend(fontsize=8); ax[0].grid(alpha=.3)
+    ax[1].plot(q, [float(r["unconstrained_lambda_max"]) for r in sc], "o-", color="0.5", label="lambda_max, no stability")
+    ax[1].plot(q, [float(r["stable_lambda_max"]) for r in sc], "s-", color="C3", label="lambda_max, stable")
+    ax[1].axhline(0, color="k", lw=.5); ax[1].set_ylabel("N m/rad"); ax[1].set_xlabel("q2 (deg)"); ax[1].legend(fontsize=8); ax[1].grid(alpha=.3)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "cost_vs_q2.png"), dpi=120)
+
 # Beyond the paper: stability map
 mp = os.path.join(out, "map.csv")
 if os.path.exists(mp):
