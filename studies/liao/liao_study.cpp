@@ -93,7 +93,13 @@ LiaoMapPoint liao_map_point(const LiaoStudyConfig& base, const Eigen::Vector3d& 
     pt.baseline_cost = b.cost;
     pt.baseline_lambda_max = b.analysis.eigenvalues(0);
     pt.baseline_positive = b.analysis.positive_count;
-    const LiaoSolution s = solve_liao_proposed(rc->ctx, cfg.controller);
+    LiaoSolution s = solve_liao_proposed(rc->ctx, cfg.controller);
+    for (std::size_t i = 1; i < cfg.proposed_starts_deg.size(); ++i) {  // best successful start
+      LiaoControllerSettings c = cfg.controller;
+      c.initial_q2_rad = cfg.proposed_starts_deg[i] * kDeg;
+      LiaoSolution t = solve_liao_proposed(rc->ctx, c);
+      if (t.ipopt.success && (!s.ipopt.success || t.cost < s.cost)) s = std::move(t);
+    }
     pt.proposed_status = s.ipopt.status_name;
     if (s.ipopt.success) {
       pt.proposed_q2_deg = s.q2_rad / kDeg;

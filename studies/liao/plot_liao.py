@@ -103,7 +103,7 @@ if os.path.exists(mp):
             ratio = float(r["proposed_cost"]) / float(r["baseline_cost"]) if r["proposed_status"].startswith("Solve") else float("nan")
             a.scatter(y, z, s=160, c="C3" if unstable else "C2", marker="o")
             a.annotate("fail" if math.isnan(ratio) else f"{ratio:.1f}x", (y, z), fontsize=7, ha="center", va="center")
-        a.set_title(f"|f| = {F:g} N (red: baseline unstable)", fontsize=9)
+        a.set_title(f"|f| = {F:g} N (red: baseline unstable, x: baseline infeasible)", fontsize=9)
         a.set_xlabel("y anterior (m)"); a.set_ylabel("z up (m)")
     fig.suptitle("Stability map: baseline stability and proposed/baseline cost (x = 0)")
     fig.tight_layout()
