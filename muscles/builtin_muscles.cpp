@@ -1,3 +1,4 @@
+#include "muscles/freeman_triceps.h"
 #include "muscles/mclean2003_muscle.h"
 #include "muscles/muscle_registry.h"
 
@@ -6,6 +7,7 @@ namespace fesarm {
 // One line per shipped muscle model.
 void register_builtin_muscles(MuscleRegistry& registry) {
   registry.add(McLean2003Muscle::type_info());
+  registry.add(FreemanTricepsMuscle::type_info());
 }
 
 }  // namespace fesarm

@@ -124,6 +124,5 @@ MuscleOutputs FreemanTricepsMuscle::outputs(const double* x, const MusclePathSta
   return {x[0] / k_.torque_max_Nm, beta_rad(path.length_m), force_N(x, path)};
 }
 
-void register_freeman_triceps(MuscleRegistry& registry) { registry.add(FreemanTricepsMuscle::type_info()); }
 
 }  // namespace fesarm

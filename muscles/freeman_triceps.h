@@ -81,8 +81,5 @@ class FreemanTricepsMuscle final : public MuscleModel {
   FreemanTricepsConstants k_;
 };
 
-// Registers "freeman_triceps" (the study's own registry; see the report for
-// the line that would add it to register_builtin_muscles).
-void register_freeman_triceps(MuscleRegistry& registry);
 
 }  // namespace fesarm

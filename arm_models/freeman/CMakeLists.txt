@@ -2,8 +2,7 @@
 # the stimulated triceps muscle model (compiled here, not in fesarm_muscles).
 add_library(fesarm_freeman STATIC
   freeman_closed_form.cpp
-  freeman_simbody_arm.cpp
-  ${PROJECT_SOURCE_DIR}/muscles/freeman_triceps.cpp)
+  freeman_simbody_arm.cpp)
 target_include_directories(fesarm_freeman PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fesarm_freeman PUBLIC fesarm::engine)
 add_library(fesarm::freeman ALIAS fesarm_freeman)

@@ -149,7 +149,7 @@ TEST_CASE("inverse kinematics inverts k(q)", "[freeman][arm]") {
 
 TEST_CASE("triceps: recruitment curve, activation dynamics and torque of eq. (9)", "[freeman][triceps]") {
   MuscleRegistry registry;
-  register_freeman_triceps(registry);
+  register_builtin_muscles(registry);  // the triceps is a built-in model
   MuscleParameters mp{"triceps", 400.0, 0.1, 0.2};
   auto m = registry.make("freeman_triceps", mp, {});
   const auto& tri = dynamic_cast<const FreemanTricepsMuscle&>(*m);
