@@ -30,6 +30,20 @@ class SampleObserver {
   virtual void on_sample(double t, const ArmSystem& system, const double* y) = 0;
 };
 
+// Feeds every sample to two observers (the second may be null).
+class ObserverPair final : public SampleObserver {
+ public:
+  ObserverPair(SampleObserver& first, SampleObserver* second) : first_(first), second_(second) {}
+  void on_sample(double t, const ArmSystem& system, const double* y) override {
+    first_.on_sample(t, system, y);
+    if (second_) second_->on_sample(t, system, y);
+  }
+
+ private:
+  SampleObserver& first_;
+  SampleObserver* second_;
+};
+
 struct SimulationStats {
   IntegratorStats integrator;
   long samples = 0;

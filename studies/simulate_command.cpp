@@ -17,20 +17,6 @@ namespace fesarm {
 
 namespace {
 
-// Observer that feeds both the recorder and the metrics.
-class Both final : public SampleObserver {
- public:
-  Both(SampleObserver& a, SampleObserver& b) : a_(a), b_(b) {}
-  void on_sample(double t, const ArmSystem& s, const double* y) override {
-    a_.on_sample(t, s, y);
-    b_.on_sample(t, s, y);
-  }
-
- private:
-  SampleObserver& a_;
-  SampleObserver& b_;
-};
-
 std::string json_number(double v) {
   if (!std::isfinite(v)) return "null";
   char buf[32];
@@ -66,7 +52,7 @@ int run_simulate(const std::string& config_path, const std::string& out_dir,
 
   TrajectoryRecorder recorder(*model);
   ReachingMetricsObserver metrics(target_rad, setup.success_band_deg);
-  Both both(recorder, metrics);
+  ObserverPair both(recorder, &metrics);
   const SimulationStats stats = simulate(*model, *controller, setup.initial, setup.simulation, &both);
   const ReachingMetrics& m = metrics.metrics();
 

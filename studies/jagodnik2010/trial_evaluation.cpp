@@ -11,18 +11,6 @@ namespace fesarm {
 namespace {
 constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
 
-class Tee final : public SampleObserver {
- public:
-  Tee(SampleObserver& a, SampleObserver* b) : a_(a), b_(b) {}
-  void on_sample(double t, const ArmSystem& s, const double* y) override {
-    a_.on_sample(t, s, y);
-    if (b_) b_->on_sample(t, s, y);
-  }
-
- private:
-  SampleObserver& a_;
-  SampleObserver* b_;
-};
 }  // namespace
 
 TrialOutcome run_trial(const MuscleRegistry& registry, const Jagodnik2010ArmOptions& arm,
@@ -35,7 +23,7 @@ TrialOutcome run_trial(const MuscleRegistry& registry, const Jagodnik2010ArmOpti
   ic.q_rad = task.start_deg * kRadPerDeg;
   ic.initial_activation = settings.initial_activation;
   ReachingMetricsObserver metrics(target, settings.success_band_deg);
-  Tee tee(metrics, extra);
+  ObserverPair tee(metrics, extra);
   TrialOutcome out;
   try {
     simulate(*model, pd, ic, settings.simulation, &tee);
