@@ -278,4 +278,19 @@ std::vector<long long> CheckpointReader::get_ints(const std::string& key, std::s
   }
 }
 
+RunStatus read_run_status(const CheckpointReader& r) {
+  RunStatus st;
+  const std::string& status = r.get_string("state.status");
+  if (status != "finished" && status != "running")
+    throw CheckpointError("checkpoint '" + r.path() + "': field 'state.status' is '" + status +
+                          "', expected 'running' or 'finished'");
+  st.finished = status == "finished";
+  try {
+    st.finish_reason = stop_reason_from_string(r.get_string("state.finish_reason"));
+  } catch (const std::invalid_argument& e) {
+    throw CheckpointError("checkpoint '" + r.path() + "': field 'state.finish_reason': " + e.what());
+  }
+  return st;
+}
+
 }  // namespace fesarm

@@ -22,6 +22,8 @@
 
 #include <Eigen/Core>
 
+#include "optimisation/problem.h"
+
 namespace fesarm {
 
 constexpr int kCheckpointFormatVersion = 1;
@@ -99,5 +101,13 @@ class CheckpointReader {
 
 // FNV-1a 64-bit hash of the bytes of s.
 std::uint64_t fnv1a64(const std::string& s);
+
+// The run status shared by every optimiser's checkpoint: "state.status"
+// (running / finished) and "state.finish_reason". Throws CheckpointError.
+struct RunStatus {
+  bool finished = false;
+  StopReason finish_reason = StopReason::max_evaluations;
+};
+RunStatus read_run_status(const CheckpointReader& reader);
 
 }  // namespace fesarm

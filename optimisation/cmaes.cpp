@@ -115,16 +115,9 @@ std::string checkpoint_text(const CmaState& st, const Fingerprint& fp) {
 
 CmaState read_checkpoint(const CheckpointReader& r, int n) {
   CmaState st;
-  const std::string& status = r.get_string("state.status");
-  if (status != "finished" && status != "running")
-    throw CheckpointError("checkpoint '" + r.path() + "': field 'state.status' is '" + status +
-                          "', expected 'running' or 'finished'");
-  st.finished = status == "finished";
-  try {
-    st.finish_reason = stop_reason_from_string(r.get_string("state.finish_reason"));
-  } catch (const std::invalid_argument& e) {
-    throw CheckpointError("checkpoint '" + r.path() + "': field 'state.finish_reason': " + e.what());
-  }
+  const RunStatus status = read_run_status(r);
+  st.finished = status.finished;
+  st.finish_reason = status.finish_reason;
   st.generation = static_cast<long>(r.get_int("state.generation"));
   st.evaluations = static_cast<long>(r.get_int("state.evaluations"));
   st.nonfinite = static_cast<long>(r.get_int("state.nonfinite"));

@@ -87,16 +87,9 @@ std::string checkpoint_text(const SaState& st, const Fingerprint& fp) {
 
 SaState read_checkpoint(const CheckpointReader& r, int n, int neps) {
   SaState st;
-  const std::string& status = r.get_string("state.status");
-  if (status != "finished" && status != "running")
-    throw CheckpointError("checkpoint '" + r.path() + "': field 'state.status' is '" + status +
-                          "', expected 'running' or 'finished'");
-  st.finished = status == "finished";
-  try {
-    st.finish_reason = stop_reason_from_string(r.get_string("state.finish_reason"));
-  } catch (const std::invalid_argument& e) {
-    throw CheckpointError("checkpoint '" + r.path() + "': field 'state.finish_reason': " + e.what());
-  }
+  const RunStatus status = read_run_status(r);
+  st.finished = status.finished;
+  st.finish_reason = status.finish_reason;
   st.initialised = r.get_int("state.initialised") != 0;
   st.t = r.get_double("state.temperature");
   st.temperatures_done = static_cast<long>(r.get_int("state.temperatures_done"));
