@@ -270,6 +270,31 @@ std::vector<double> Config::numbers(const std::string& key,
   return out;
 }
 
+std::vector<std::string> Config::strings(const std::string& key,
+                                         std::optional<std::vector<std::string>> fallback,
+                                         const std::vector<std::string>& allowed) const {
+  known_.insert(key);
+  const toml::node* node = find(key);
+  if (!node) {
+    if (fallback) return *fallback;
+    fail(key, "missing (an array of strings is required)");
+  }
+  const auto* arr = node->as_array();
+  if (!arr || arr->empty()) fail(key, "must be a non-empty array of strings");
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < arr->size(); ++i) {
+    const auto* v = arr->get(i)->as_string();
+    if (!v) fail(key, "element " + std::to_string(i) + " is not a string");
+    if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), v->get()) == allowed.end()) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      fail(key, "unknown value '" + std::string(v->get()) + "' (allowed: " + list + ")");
+    }
+    out.emplace_back(v->get());
+  }
+  return out;
+}
+
 std::vector<std::vector<double>> Config::matrix(const std::string& key, std::size_t rows,
                                                 std::size_t cols, double min, double max) const {
   known_.insert(key);

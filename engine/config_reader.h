@@ -40,6 +40,10 @@ class Config {
   // Array of exactly n numbers (n = 0: any length >= 1).
   std::vector<double> numbers(const std::string& key, std::optional<std::vector<double>> fallback,
                               std::size_t n, double min, double max) const;
+  // Non-empty array of strings, each one of `allowed` (if given).
+  std::vector<std::string> strings(const std::string& key,
+                                   std::optional<std::vector<std::string>> fallback,
+                                   const std::vector<std::string>& allowed = {}) const;
   // rows x cols array of arrays.
   std::vector<std::vector<double>> matrix(const std::string& key, std::size_t rows,
                                           std::size_t cols, double min, double max) const;

@@ -14,6 +14,7 @@
 #include "engine/config_reader.h"
 #include "muscles/muscle_registry.h"
 #include "studies/jagodnik2010/reach_config.h"
+#include "studies/jagodnik2010/study.h"
 
 using namespace fesarm;
 namespace fs = std::filesystem;
@@ -192,4 +193,26 @@ TEST_CASE("fesarm simulate: the effective config re-runs the same movement", "[c
   const std::string sto = read_file((tmp.path / "a" / "timeseries.sto").string());
   CHECK_THAT(sto, Catch::StartsWith("fesarm_jagodnik2010_reach\nversion=1\nnRows=501\n") &&
                       Catch::Contains("inDegrees=no\nendheader\ntime\tshoulder_angle"));
+}
+
+TEST_CASE("study config: string-array keys are checked against their allowed values", "[config][bad-input]") {
+  MuscleRegistry reg;
+  register_builtin_muscles(reg);
+  auto error = [&](const std::string& text) {
+    try {
+      read_jagodnik2010_study_config(Config::from_string(text, "study.toml"), reg);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  CHECK_THAT(error("[study]\ncontrollers = [\"2\", \"12\"]\n"),
+             Catch::Contains("'study.controllers'") && Catch::Contains("'12'") && Catch::Contains("24, 16, 2"));
+  CHECK_THAT(error("[study]\ncontrollers = []\n"), Catch::Contains("non-empty"));
+  CHECK_THAT(error("[evaluation]\ntests = [\"generality\", 3]\n"),
+             Catch::Contains("'evaluation.tests'") && Catch::Contains("element 1"));
+  const auto cfg = read_jagodnik2010_study_config(
+      Config::from_string("[study]\ncontrollers = [\"16\", \"24\"]\n", "ok.toml"), reg);
+  CHECK(cfg.controllers == std::vector<std::string>{"16", "24"});
+  CHECK(cfg.tests.size() == 4);  // default: all four tests
 }

@@ -31,22 +31,7 @@ Jagodnik2010StudyConfig read_jagodnik2010_study_config(const Config& c, const Mu
   s.trial.initial_activation = c.number("task.initial_activation", 0.0, 0.0, 1.0);
   s.trial.success_band_deg = c.number("task.success_band_deg", 5.0, 0.0, 180.0, true);
 
-  s.controllers.clear();
-  if (!c.has("study.controllers")) {
-    s.controllers = {"2"};
-  } else if (const auto* arr = c.table().at_path("study.controllers").as_array()) {
-    for (std::size_t i = 0; i < arr->size(); ++i) {
-      const auto* v = arr->get(i)->as_string();
-      if (!v) c.fail("study.controllers", "must be an array of strings (\"24\", \"16\", \"2\")");
-      const std::string name = v->get();
-      if (name != "24" && name != "16" && name != "2")
-        c.fail("study.controllers", "unknown controller '" + name + "' (known: 24, 16, 2)");
-      s.controllers.push_back(name);
-    }
-    if (s.controllers.empty()) c.fail("study.controllers", "must not be empty");
-  } else {
-    c.fail("study.controllers", "must be an array of strings");
-  }
+  s.controllers = c.strings("study.controllers", std::vector<std::string>{"2"}, {"24", "16", "2"});
   s.optimiser = c.string("study.optimiser", "cmaes", {"sa", "cmaes"});
   s.seeds.clear();
   for (double seed : c.numbers("study.seeds", std::vector<double>{1}, 0, 1, 1e15)) {
@@ -81,19 +66,7 @@ Jagodnik2010StudyConfig read_jagodnik2010_study_config(const Config& c, const Mu
   s.robustness_seed = static_cast<std::uint64_t>(c.integer("evaluation.robustness_seed", 4, 0, 1L << 62));
   s.friction_test_Nm = c.number("evaluation.friction_Nm", 1.0, 0.0, 100.0);
   s.mass_test_scale = c.number("evaluation.mass_scale", 2.0, 0.0, 100.0, true);
-  if (c.table().at_path("evaluation.tests")) {
-    s.tests.clear();
-    const auto* arr = c.table().at_path("evaluation.tests").as_array();
-    c.has("evaluation.tests");
-    if (!arr) c.fail("evaluation.tests", "must be an array of strings");
-    for (std::size_t i = 0; i < arr->size(); ++i) {
-      const auto* v = arr->get(i)->as_string();
-      const std::string t = v ? v->get() : "";
-      if (t != "generality" && t != "robustness" && t != "friction" && t != "doubled_mass")
-        c.fail("evaluation.tests", "unknown test '" + t + "' (known: generality, robustness, friction, doubled_mass)");
-      s.tests.push_back(t);
-    }
-  }
+  s.tests = c.strings("evaluation.tests", s.tests, {"generality", "robustness", "friction", "doubled_mass"});
   s.p_only_comparison = c.boolean("figures.p_only_comparison", true);
   s.low_weight_per_N = c.number("figures.low_weight_per_N", 0.005, 0.0, 100.0);
   s.extra_run_evaluations = c.integer("figures.extra_run_evaluations", 120, 1, 1000000);
