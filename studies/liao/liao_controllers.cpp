@@ -36,6 +36,27 @@ double liao_min_potential_q2(const LiaoContext& ctx) {
   return 0.5 * (a + b);
 }
 
+Eigen::Matrix<double, 5, 1> liao_force_min_residual_Nm(const LiaoPostureParams& p, const Eigen::Vector3d& f,
+                                                       Eigen::VectorXd* alpha_out) {
+  const Eigen::MatrixXd A = p.R_m.transpose() * p.f0m_N.asDiagonal();
+  const Eigen::VectorXd b = p.g_Nm + p.J_m.transpose() * f;
+  const Eigen::MatrixXd AtA = A.transpose() * A;
+  const Eigen::VectorXd Atb = A.transpose() * b;
+  const double L = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(AtA).eigenvalues().maxCoeff() * 1.0001 + 1e-12;
+  Eigen::VectorXd a = Eigen::VectorXd::Zero(A.cols()), y = a, a_prev = a;
+  double t = 1;
+  for (int it = 0; it < 100000; ++it) {  // FISTA; O(1/k^2) in the objective
+    a = (y - (AtA * y - Atb) / L).cwiseMax(0.0).cwiseMin(1.0);
+    const double tn = 0.5 * (1 + std::sqrt(1 + 4 * t * t));
+    y = a + ((t - 1) / tn) * (a - a_prev);
+    if ((a - a_prev).norm() < 1e-13) break;
+    a_prev = a;
+    t = tn;
+  }
+  if (alpha_out) *alpha_out = a;
+  return A * a - b;
+}
+
 void liao_finish_solution(const LiaoContext& ctx, LiaoSolution& sol) {
   HolzbaurData data = make_holzbaur_data(*ctx.arm);
   PostureSolution ps;
@@ -81,6 +102,18 @@ LiaoSolution solve_liao_proposed(const LiaoContext& ctx, const LiaoControllerSet
   const Eigen::Vector3d f = liao_force_in_thorax_N(ctx.task);
   const int m = ctx.arm->num_muscles(), n = m + 1;
   const double l = ctx.task.tool_length_m;
+  // parameters at q2: the spline, or (fixed q2, exact) the model at the exact posture
+  const bool exact = s.fix_q2 && s.exact_at_fixed_q2;
+  LiaoPostureParams fixed_params;
+  if (exact) {
+    HolzbaurData data = make_holzbaur_data(*ctx.arm);
+    fixed_params = liao_exact_params(*ctx.arm, data, ctx.task, ns, s.initial_q2_rad);
+  }
+  auto params = [&](double q2, LiaoPostureParams* dp) {
+    if (!exact) return ns.interpolate(q2, dp);
+    if (dp) *dp = fixed_params;  // d/dq2 unused (q2 fixed): any finite values
+    return fixed_params;
+  };
   IpoptProblem prob;
   prob.x_lower = Eigen::VectorXd::Zero(n);
   prob.x_upper = Eigen::VectorXd::Ones(n);
@@ -88,6 +121,7 @@ LiaoSolution solve_liao_proposed(const LiaoContext& ctx, const LiaoControllerSet
   prob.x_upper(m) = ns.q2_max();
   if (s.fix_q2) prob.x_lower(m) = prob.x_upper(m) = s.initial_q2_rad;
   prob.x0 = Eigen::VectorXd::Constant(n, s.initial_alpha);
+  if (s.x0_alpha.size() == m) prob.x0.head(m) = s.x0_alpha.cwiseMax(0.0).cwiseMin(1.0);
   prob.x0(m) = s.initial_q2_rad;
   prob.g_lower = Eigen::VectorXd::Zero(kHolzbaurDofs + 1);
   prob.g_upper = Eigen::VectorXd::Zero(kHolzbaurDofs + 1);
@@ -100,11 +134,11 @@ LiaoSolution solve_liao_proposed(const LiaoContext& ctx, const LiaoControllerSet
     return g;
   };
   auto Ksum = [&](const Eigen::VectorXd& x) {
-    const LiaoPostureParams p = ns.interpolate(x(m));
+    const LiaoPostureParams p = params(x(m), nullptr);
     return Matrix5d(liao_joint_stiffness(p, ctx.srs, x.head(m), f, l).sum());
   };
   prob.g = [&](const Eigen::VectorXd& x) {
-    const LiaoPostureParams p = ns.interpolate(x(m));
+    const LiaoPostureParams p = params(x(m), nullptr);
     Eigen::VectorXd g(kHolzbaurDofs + 1);
     g.head(kHolzbaurDofs) = liao_force_residual_Nm(p, x.head(m), f);
     g(kHolzbaurDofs) = lambda_max(liao_joint_stiffness(p, ctx.srs, x.head(m), f, l).sum(), nullptr);
@@ -112,17 +146,25 @@ LiaoSolution solve_liao_proposed(const LiaoContext& ctx, const LiaoControllerSet
   };
   prob.jac_g = [&](const Eigen::VectorXd& x) {
     LiaoPostureParams dp;
-    const LiaoPostureParams p = ns.interpolate(x(m), &dp);
+    const LiaoPostureParams p = params(x(m), &dp);
     const Eigen::VectorXd a = x.head(m);
     Eigen::MatrixXd Jg(kHolzbaurDofs + 1, n);
     // eq. (4) residual: d/dalpha_i = f0m_i r_i;  d/dq2 from the spline derivatives
     Jg.topLeftCorner(kHolzbaurDofs, m) = p.R_m.transpose() * p.f0m_N.asDiagonal();
-    Jg.block(0, m, kHolzbaurDofs, 1) = dp.R_m.transpose() * a.cwiseProduct(p.f0m_N) +
-                                       p.R_m.transpose() * a.cwiseProduct(dp.f0m_N) - dp.g_Nm -
-                                       dp.J_m.transpose() * f;
+    if (exact) {
+      Jg.block(0, m, kHolzbaurDofs, 1).setZero();
+    } else {
+      Jg.block(0, m, kHolzbaurDofs, 1) = dp.R_m.transpose() * a.cwiseProduct(p.f0m_N) +
+                                         p.R_m.transpose() * a.cwiseProduct(dp.f0m_N) - dp.g_Nm -
+                                         dp.J_m.transpose() * f;
+    }
     Eigen::VectorXd v;
     lambda_max(liao_joint_stiffness(p, ctx.srs, a, f, l).sum(), &v);
     for (int j = 0; j < n; ++j) {
+      if (j == m && exact) {
+        Jg(kHolzbaurDofs, j) = 0;
+        continue;
+      }
       const double h = j < m ? 1e-7 : 1e-6;
       Eigen::VectorXd xp = x, xm = x;
       xp(j) += h;
@@ -141,6 +183,18 @@ LiaoSolution solve_liao_proposed(const LiaoContext& ctx, const LiaoControllerSet
   } else {
     sol.alpha = prob.x0.head(m);
     sol.q2_rad = s.initial_q2_rad;
+  }
+  if (s.polish_exact && !s.fix_q2 && sol.ipopt.success) {
+    LiaoControllerSettings ps = s;
+    ps.fix_q2 = true;
+    ps.exact_at_fixed_q2 = true;
+    ps.initial_q2_rad = sol.q2_rad;
+    ps.x0_alpha = sol.alpha;
+    LiaoSolution polished = solve_liao_proposed(ctx, ps);
+    polished.spline_status = sol.ipopt.status_name;
+    polished.spline_cost = sol.alpha.squaredNorm();
+    polished.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    return polished;
   }
   sol.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
   liao_finish_solution(ctx, sol);

@@ -61,7 +61,8 @@ LiaoNullSpace LiaoNullSpace::tabulate(const HolzbaurArm& arm, const LiaoTask& ta
   auto fail = [&](int k) {
     std::ostringstream os;
     os << "Liao null space: no posture with the endpoint at the target and the palm vertical at q2 = "
-       << ns.q2_[static_cast<std::size_t>(k)] * 180 / M_PI << " deg (residual "
+       << ns.q2_[static_cast<std::size_t>(k)] * 180 / M_PI << " deg on the "
+       << (task.branch == LiaoElbowBranch::lateral ? "lateral" : "medial") << " elbow branch (residual "
        << sol[static_cast<std::size_t>(k)].residual_norm << "): target out of reach";
     throw std::runtime_error(os.str());
   };
@@ -70,13 +71,18 @@ LiaoNullSpace LiaoNullSpace::tabulate(const HolzbaurArm& arm, const LiaoTask& ta
   ns.requested_max_ = q2_max;
   // continuation; the table is truncated at the first q2 without a posture
   int hi = n - 1, lo = 0;
+  // (first q2 without a posture, or where Newton lands on the other branch)
+  const bool lateral = task.branch == LiaoElbowBranch::lateral;
+  auto on_branch = [&](const PostureSolution& s) {
+    return s.converged && (liao_elbow_side_m(arm, data, s.q) > 0) == lateral;
+  };
   for (int k = mid + 1; k < n; ++k) {
     sol[k] = solve_liao_posture(arm, data, task, ns.q2_[k], sol[k - 1].q);
-    if (!sol[k].converged) { hi = k - 1; break; }
+    if (!on_branch(sol[k])) { hi = k - 1; break; }
   }
   for (int k = mid - 1; k >= 0; --k) {
     sol[k] = solve_liao_posture(arm, data, task, ns.q2_[k], sol[k + 1].q);
-    if (!sol[k].converged) { lo = k + 1; break; }
+    if (!on_branch(sol[k])) { lo = k + 1; break; }
   }
   if (hi - lo + 1 < 4) fail(hi - lo + 1 < 4 && lo > 0 ? lo - 1 : hi + 1);
   sol = std::vector<PostureSolution>(sol.begin() + lo, sol.begin() + hi + 1);

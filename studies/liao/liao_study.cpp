@@ -35,6 +35,9 @@ LiaoStudyConfig read_liao_study_config(const Config& c) {
   s.task.q2_min_rad = q2min * kDeg;
   s.task.q2_max_rad = q2max * kDeg;
   s.null_space_nodes = static_cast<int>(c.integer("null_space.nodes", 91, 4, 2000));
+  s.task.branch = c.string("null_space.branch", std::string("lateral"), {"lateral", "medial"}) == "lateral"
+                      ? LiaoElbowBranch::lateral
+                      : LiaoElbowBranch::medial;
   s.gamma = c.number("stiffness.gamma", kCuiSrsGamma, 0.0, 1000.0, true);
   s.tendon_uses_file_F0 = c.string("stiffness.tendon_force_scale", std::string("file"), {"file", "scaled"}) == "file";
   s.controller.initial_q2_rad = c.number("proposed.initial_q2_deg", 50.0, -10.0, 180.0) * kDeg;
@@ -42,6 +45,7 @@ LiaoStudyConfig read_liao_study_config(const Config& c) {
   s.proposed_starts_deg.insert(s.proposed_starts_deg.begin(), s.controller.initial_q2_rad / kDeg);
   s.controller.initial_alpha = c.number("proposed.initial_alpha", 1e-4, 0.0, 1.0);
   s.controller.stability_margin = c.number("proposed.stability_margin_Nm_per_rad", 0.0, 0.0, 1e4);
+  s.controller.polish_exact = c.boolean("proposed.polish_exact", true);
   s.controller.ipopt.tol = c.number("ipopt.tol", 1e-8, 0.0, 1.0, true);
   s.controller.ipopt.constr_viol_tol = c.number("ipopt.constr_viol_tol", 1e-8, 0.0, 1.0, true);
   s.controller.ipopt.max_iter = static_cast<int>(c.integer("ipopt.max_iter", 500, 1, 100000));
@@ -84,15 +88,15 @@ LiaoMapPoint liao_map_point(const LiaoStudyConfig& base, const Eigen::Vector3d& 
   cfg.null_space_nodes = base.map.nodes;
   try {
     auto rc = make_liao_run_context(cfg);
+    // an Ipopt failure is recorded with its status (never as numbers) and the other controller still runs
     const LiaoSolution b = solve_liao_baseline(rc->ctx, cfg.controller, liao_min_potential_q2(rc->ctx));
-    if (!b.ipopt.success) {
-      pt.status = "baseline " + b.ipopt.status_name;
-      return pt;
+    pt.baseline_status = b.ipopt.status_name;
+    if (b.ipopt.success) {
+      pt.baseline_q2_deg = b.q2_rad / kDeg;
+      pt.baseline_cost = b.cost;
+      pt.baseline_lambda_max = b.analysis.eigenvalues(0);
+      pt.baseline_positive = b.analysis.positive_count;
     }
-    pt.baseline_q2_deg = b.q2_rad / kDeg;
-    pt.baseline_cost = b.cost;
-    pt.baseline_lambda_max = b.analysis.eigenvalues(0);
-    pt.baseline_positive = b.analysis.positive_count;
     LiaoSolution s = solve_liao_proposed(rc->ctx, cfg.controller);
     for (std::size_t i = 1; i < cfg.proposed_starts_deg.size(); ++i) {  // best successful start
       LiaoControllerSettings c = cfg.controller;
@@ -125,17 +129,23 @@ void write_solution_tables(const LiaoStudyResult& r, const LiaoRunContext& rc, c
   std::ostringstream sol, act, eig;
   sol.precision(10); act.precision(10); eig.precision(10);
   sol << "controller,ipopt_status,success,iterations,q2_deg,elv_angle_deg,shoulder_elv_deg,shoulder_rot_deg,"
-         "elbow_flexion_deg,pro_sup_deg,cost,force_residual_Nm,positive_eigenvalues,lambda_max,wall_time_s\n";
+         "elbow_flexion_deg,pro_sup_deg,cost,force_residual_Nm,positive_eigenvalues,lambda_max,wall_time_s,"
+         "spline_status,spline_cost\n";
   act << "muscle";
   eig << "controller,index,eigenvalue,imag_abs,P_int,P_ext,v0,v1,v2,v3,v4\n";
   for (const LiaoSolution* s : {&r.baseline, &r.proposed}) {
-    sol << s->controller << ',' << s->ipopt.status_name << ',' << (s->ipopt.success ? 1 : 0) << ','
-        << s->ipopt.iterations << ',' << s->q2_rad / kDeg;
-    for (int i = 0; i < 5; ++i) sol << ',' << s->q(i) / kDeg;
-    sol << ',' << s->cost << ',' << s->force_residual_Nm << ',' << s->analysis.positive_count << ','
-        << s->analysis.eigenvalues(0) << ',' << s->wall_time_s << '\n';
+    // a failed solve is recorded with Ipopt's status; its numbers are not results (NaN)
+    const bool ok = s->ipopt.success;
+    auto val = [ok](double v) { return ok ? v : NAN; };
+    sol << s->controller << ',' << s->ipopt.status_name << ',' << (ok ? 1 : 0) << ',' << s->ipopt.iterations << ','
+        << val(s->q2_rad / kDeg);
+    for (int i = 0; i < 5; ++i) sol << ',' << val(s->q(i) / kDeg);
+    sol << ',' << val(s->cost) << ',' << val(s->force_residual_Nm) << ',' << (ok ? s->analysis.positive_count : -1)
+        << ',' << val(s->analysis.eigenvalues(0)) << ',' << s->wall_time_s << ','
+        << (s->spline_status.empty() ? "-" : s->spline_status) << ',' << s->spline_cost << '\n';
     act << ',' << s->controller;
     for (int i = 0; i < 5; ++i) {
+      if (!ok) continue;
       eig << s->controller << ',' << i + 1 << ',' << s->analysis.eigenvalues(i) << ',' << s->analysis.max_imag(i)
           << ',' << s->analysis.P_int(i) << ',' << s->analysis.P_ext(i);
       for (int j = 0; j < 5; ++j) eig << ',' << s->analysis.eigenvectors(j, i);
@@ -144,7 +154,8 @@ void write_solution_tables(const LiaoStudyResult& r, const LiaoRunContext& rc, c
   }
   act << '\n';
   for (int i = 0; i < rc.arm->num_muscles(); ++i)
-    act << rc.arm->muscle(i).name << ',' << r.baseline.alpha(i) << ',' << r.proposed.alpha(i) << '\n';
+    act << rc.arm->muscle(i).name << ',' << (r.baseline.ipopt.success ? r.baseline.alpha(i) : NAN) << ','
+        << (r.proposed.ipopt.success ? r.proposed.alpha(i) : NAN) << '\n';
   write_file_atomically(out + "/solutions.csv", sol.str());
   write_file_atomically(out + "/activations.csv", act.str());
   write_file_atomically(out + "/eigen.csv", eig.str());
@@ -156,7 +167,7 @@ void write_null_space(const LiaoRunContext& rc, const std::string& out) {
   ns << "q2_deg,elv_angle_deg,shoulder_elv_deg,shoulder_rot_deg,elbow_flexion_deg,pro_sup_deg,V_J,within_ranges";
   for (const char* b : {"shoulder", "elbow", "endpoint"})
     for (const char* a : {"x", "y", "z"}) ns << ',' << b << '_' << a << "_L_m";
-  ns << '\n';
+  ns << ",elbow_side_m\n";
   const Eigen::Matrix3d R_LT = liao_R_TL().transpose();
   const auto& nodes = rc.null_space.node_params();
   for (std::size_t k = 0; k < nodes.size(); ++k) {
@@ -176,7 +187,7 @@ void write_null_space(const LiaoRunContext& rc, const std::string& out) {
       }
       ns << ',' << p(0) << ',' << p(1) << ',' << p(2);
     }
-    ns << '\n';
+    ns << ',' << liao_elbow_side_m(*rc.arm, data, nodes[k].q) << '\n';
   }
   write_file_atomically(out + "/nullspace.csv", ns.str());
 }
@@ -218,9 +229,16 @@ LiaoStudyResult run_liao_study(const LiaoStudyConfig& cfg, const std::string& ou
     for (std::size_t i = 0; i < cfg.proposed_starts_deg.size(); ++i) {
       LiaoControllerSettings c = cfg.controller;
       c.initial_q2_rad = cfg.proposed_starts_deg[i] * kDeg;
-      const LiaoSolution s = i == 0 ? r.proposed : solve_liao_proposed(rc->ctx, c);
-      st << cfg.proposed_starts_deg[i] << ',' << s.ipopt.status_name << ',' << s.q2_rad / kDeg << ',' << s.cost
-         << ',' << s.analysis.eigenvalues(0) << '\n';
+      LiaoSolution s;
+      try {
+        s = i == 0 ? r.proposed : solve_liao_proposed(rc->ctx, c);
+      } catch (const std::exception& e) {  // recorded, the other starts go on
+        st << cfg.proposed_starts_deg[i] << ",error: " << csv_quote(e.what()) << ",nan,nan,nan\n";
+        continue;
+      }
+      const bool ok = s.ipopt.success;
+      st << cfg.proposed_starts_deg[i] << ',' << s.ipopt.status_name << ',' << (ok ? s.q2_rad / kDeg : NAN) << ','
+         << (ok ? s.cost : NAN) << ',' << (ok ? s.analysis.eigenvalues(0) : NAN) << '\n';
       if (s.ipopt.success && (!r.proposed.ipopt.success || s.cost < r.proposed.cost)) r.proposed = s;
     }
     write_file_atomically(out + "/proposed_starts.csv", st.str());
@@ -238,17 +256,25 @@ LiaoStudyResult run_liao_study(const LiaoStudyConfig& cfg, const std::string& ou
     std::ostringstream sc;
     sc.precision(8);
     sc << "q2_deg,unconstrained_status,unconstrained_cost,unconstrained_lambda_max,stable_status,stable_cost,"
-          "stable_lambda_max\n";
+          "stable_lambda_max,eq4_min_residual_Nm,eq4_min_residual_elv_angle,eq4_min_residual_shoulder_elv,"
+          "eq4_min_residual_shoulder_rot,eq4_min_residual_elbow_flexion,eq4_min_residual_pro_sup\n";
+    HolzbaurData data = make_holzbaur_data(*rc->arm);
+    const Eigen::Vector3d f_T = liao_force_in_thorax_N(cfg.task);
     for (double q2 = rc->null_space.q2_min(); q2 <= rc->null_space.q2_max() + 1e-9; q2 += cfg.scan_step_deg * kDeg) {
       const LiaoSolution b = solve_liao_baseline(rc->ctx, cfg.controller, q2);
       LiaoControllerSettings fixed = cfg.controller;
       fixed.fix_q2 = true;
+      fixed.exact_at_fixed_q2 = true;  // as the baseline: exact parameters at the posture
       fixed.initial_q2_rad = q2;
       const LiaoSolution st = solve_liao_proposed(rc->ctx, fixed);
       sc << q2 / kDeg << ',' << b.ipopt.status_name << ',' << (b.ipopt.success ? b.cost : NAN) << ','
          << (b.ipopt.success ? b.analysis.eigenvalues(0) : NAN) << ',' << st.ipopt.status_name << ','
-         << (st.ipopt.success ? st.cost : NAN) << ',' << (st.ipopt.success ? st.analysis.eigenvalues(0) : NAN)
-         << '\n';
+         << (st.ipopt.success ? st.cost : NAN) << ',' << (st.ipopt.success ? st.analysis.eigenvalues(0) : NAN);
+      const Eigen::Matrix<double, 5, 1> res =
+          liao_force_min_residual_Nm(liao_exact_params(*rc->arm, data, rc->ctx.task, rc->null_space, q2), f_T);
+      sc << ',' << res.norm();
+      for (int j = 0; j < 5; ++j) sc << ',' << res(j);
+      sc << '\n';
     }
     write_file_atomically(out + "/scan_q2.csv", sc.str());
   }
@@ -263,11 +289,11 @@ LiaoStudyResult run_liao_study(const LiaoStudyConfig& cfg, const std::string& ou
                  [&](std::size_t i) { r.map[i] = liao_map_point(cfg, pts[i].first, pts[i].second); });
     std::ostringstream m;
     m.precision(8);
-    m << "x_m,y_m,z_m,force_N,status,baseline_q2_deg,baseline_cost,baseline_lambda_max,baseline_positive,"
+    m << "x_m,y_m,z_m,force_N,status,baseline_status,baseline_q2_deg,baseline_cost,baseline_lambda_max,baseline_positive,"
          "proposed_status,proposed_q2_deg,proposed_cost,proposed_lambda_max\n";
     for (const LiaoMapPoint& p : r.map)
       m << p.p_OE_L_m(0) << ',' << p.p_OE_L_m(1) << ',' << p.p_OE_L_m(2) << ',' << p.force_N << ','
-        << csv_quote(p.status) << ',' << p.baseline_q2_deg << ',' << p.baseline_cost << ','
+        << csv_quote(p.status) << ',' << p.baseline_status << ',' << p.baseline_q2_deg << ',' << p.baseline_cost << ','
         << p.baseline_lambda_max << ',' << p.baseline_positive << ',' << p.proposed_status << ','
         << p.proposed_q2_deg << ',' << p.proposed_cost << ',' << p.proposed_lambda_max << '\n';
     write_file_atomically(out + "/map.csv", m.str());

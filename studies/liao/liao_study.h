@@ -38,11 +38,12 @@ LiaoStudyConfig read_liao_study_config(const Config& config);
 struct LiaoMapPoint {
   Eigen::Vector3d p_OE_L_m;
   double force_N = 0;
-  std::string status;           // "ok" or why not
+  std::string status;           // "ok" or why not (exception text)
+  std::string baseline_status;  // Ipopt status of the baseline solve
   double baseline_q2_deg = NAN, baseline_cost = NAN, baseline_lambda_max = NAN;
   int baseline_positive = -1;
   double proposed_q2_deg = NAN, proposed_cost = NAN, proposed_lambda_max = NAN;
-  std::string proposed_status;
+  std::string proposed_status;  // Ipopt status of the best proposed start
 };
 
 struct LiaoStudyResult {

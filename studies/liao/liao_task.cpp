@@ -1,5 +1,6 @@
 #include "studies/liao/liao_task.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Dense>
@@ -89,26 +90,53 @@ PostureSolution solve_liao_posture(const HolzbaurArm& arm, HolzbaurData& data, c
   return s;
 }
 
+double liao_elbow_side_m(const HolzbaurArm& arm, HolzbaurData& data, const Eigen::Matrix<double, 5, 1>& q5) {
+  const Eigen::VectorXd q = q5;
+  const Eigen::Vector3d S = body_pose(arm, q, "humerus").p_TB;  // glenohumeral centre
+  const Eigen::Vector3d El = body_pose(arm, q, "ulna").p_TB;    // elbow joint centre
+  const Eigen::Vector3d E = endpoint_position_m(arm, data, q);
+  Eigen::Vector3d n = (E - S).cross(Eigen::Vector3d::UnitY());
+  if (n.norm() < 1e-12) return 0.0;
+  n.normalize();
+  if (n.z() < 0) n = -n;
+  return n.dot(El - S);
+}
+
+double liao_range_violation_rad(const HolzbaurArm& arm, const Eigen::Matrix<double, 5, 1>& q) {
+  double v = 0;
+  for (int i = 0; i < kHolzbaurDofs; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    v += std::max(0.0, arm.range_min()[k] - q(i)) + std::max(0.0, q(i) - arm.range_max()[k]);
+  }
+  return v;
+}
+
 PostureSolution solve_liao_posture_from_scratch(const HolzbaurArm& arm, HolzbaurData& data, const LiaoTask& task,
                                                 double q2_rad) {
   const double d = M_PI / 180.0;
   PostureSolution best;
-  bool have = false;
-  for (double elv : {60.0, 90.0, 30.0, 120.0})
-    for (double rot : {-30.0, 0.0, -60.0, 20.0})
+  best.residual_norm = INFINITY;
+  double best_violation = INFINITY;
+  for (double elv : {60.0, 90.0, 30.0, 120.0, 0.0, 150.0})
+    for (double rot : {-30.0, 0.0, -60.0, 20.0, 45.0})
       for (double ps : {0.0, 60.0, -60.0}) {
         Eigen::Matrix<double, 5, 1> g;
         g << elv * d, q2_rad, rot * d, 90 * d, ps * d;
         PostureSolution s = solve_liao_posture(arm, data, task, q2_rad, g);
         if (!s.converged) {
-          if (!have && (best.iterations == 0 || s.residual_norm < best.residual_norm)) best = s;
+          if (!best.converged && s.residual_norm < best.residual_norm) best = s;
           continue;
         }
-        if (!have || (s.within_ranges && !best.within_ranges)) {
+        for (int i : {0, 2, 4}) s.q(i) = std::remainder(s.q(i), 2 * M_PI);  // (-pi, pi]
+        if (s.q(3) < 0 || s.q(3) > M_PI) continue;
+        const bool lateral = liao_elbow_side_m(arm, data, s.q) > 0;
+        if (lateral != (task.branch == LiaoElbowBranch::lateral)) continue;
+        const double v = liao_range_violation_rad(arm, s.q);
+        if (!best.converged || v < best_violation) {
+          s.within_ranges = v <= 1e-9;
           best = s;
-          have = true;
+          best_violation = v;
         }
-        if (best.within_ranges) return best;
       }
   return best;
 }

@@ -18,6 +18,14 @@
 
 namespace fesarm {
 
+// The two halves of the 1-D null space. For a given shoulder elevation the
+// elbow lies on a circle about the shoulder-endpoint axis; the vertical plane
+// through the glenohumeral centre and the endpoint cuts it into a lateral half
+// (elbow out to the side) and a medial half (elbow swung across, for this
+// target into the thorax). They meet at the lowest elbow position (the
+// smallest reachable q2).
+enum class LiaoElbowBranch { lateral, medial };
+
 struct LiaoTask {
   Eigen::Vector3d p_OE_L_m{0.0, 0.27, -0.05};  // x_des in L (m)
   Eigen::Vector3d f_des_L_N{0.0, 0.0, 30.0};   // desired endpoint force in L (N)
@@ -27,6 +35,7 @@ struct LiaoTask {
   // true: x_des is the tip of the tool (the hand endpoint is at
   // x_des - l * f_des/|f_des|); false: x_des is the hand endpoint.
   bool target_is_tool_tip = false;
+  LiaoElbowBranch branch = LiaoElbowBranch::lateral;
 };
 
 Eigen::Matrix3d liao_R_TL();
@@ -54,6 +63,14 @@ LiaoPostureParams liao_posture_params(const HolzbaurArm& arm, HolzbaurData& data
 Eigen::Matrix<double, 5, 1> liao_posture_residual(const HolzbaurArm& arm, HolzbaurData& data, const LiaoTask& task,
                                                   double q2_rad, const Eigen::Matrix<double, 5, 1>& q);
 
+// Signed distance (m) of the elbow joint centre from the vertical plane
+// through the glenohumeral centre and the hand endpoint; > 0: lateral side
+// (the side the plane normal with a positive Z_T component points to).
+double liao_elbow_side_m(const HolzbaurArm& arm, HolzbaurData& data, const Eigen::Matrix<double, 5, 1>& q);
+
+// Total violation (rad) of the file's coordinate ranges.
+double liao_range_violation_rad(const HolzbaurArm& arm, const Eigen::Matrix<double, 5, 1>& q);
+
 struct PostureSolution {
   Eigen::Matrix<double, 5, 1> q;
   bool converged = false;
@@ -66,8 +83,11 @@ struct PostureSolution {
 PostureSolution solve_liao_posture(const HolzbaurArm& arm, HolzbaurData& data, const LiaoTask& task, double q2_rad,
                                    const Eigen::Matrix<double, 5, 1>& q_guess, double tol = 1e-11, int max_iter = 50);
 
-// A default guess (elv 60 deg, q2, rot -30, elbow 90, pro_sup 0) refined by
-// tries of a few starts; returns the converged solution closest to the ranges.
+// Newton from a grid of starts; the angles of each converged posture are
+// wrapped into (-180, 180] deg; postures with the elbow flexion outside
+// [0, 180] deg or on the other branch than task.branch are rejected; of the
+// rest the one with the smallest range violation is returned (converged =
+// false if none).
 PostureSolution solve_liao_posture_from_scratch(const HolzbaurArm& arm, HolzbaurData& data, const LiaoTask& task,
                                                 double q2_rad);
 

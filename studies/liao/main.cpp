@@ -15,6 +15,11 @@
 namespace {
 
 void print_solution(const fesarm::LiaoSolution& s) {
+  if (!s.ipopt.success) {
+    std::printf("%-9s ipopt=%s iter=%d: FAILED (no result)\n", s.controller.c_str(), s.ipopt.status_name.c_str(),
+                s.ipopt.iterations);
+    return;
+  }
   std::printf("%-9s ipopt=%s iter=%d q2=%.2f deg cost=%.4f |eq4|=%.2e N m, %.3f s\n", s.controller.c_str(),
               s.ipopt.status_name.c_str(), s.ipopt.iterations, s.q2_rad * 180 / M_PI, s.cost, s.force_residual_Nm,
               s.wall_time_s);

@@ -3,8 +3,13 @@
 // balance, the null-space posture, the Ipopt controllers and config errors.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 
+#include "arm_models/holzbaur2005/arm_statics.h"
 #include "arm_models/holzbaur2005/muscle_geometry.h"
 #include "studies/liao/liao_study.h"
 
@@ -146,6 +151,54 @@ TEST_CASE("liao_null_space_posture_satisfies_task", "[liao]") {
   CHECK_THROWS_WITH(LiaoNullSpace::tabulate(*arm, far, 0.3, 1.0, 5), Catch::Contains("out of reach"));
 }
 
+TEST_CASE("liao_null_space_is_the_lateral_elbow_branch", "[liao]") {
+  // Regression: the continuation used to follow the medial half of the elbow
+  // circle, whose elbow ends inside the thorax (left of the midline, behind
+  // the sternum) and where eq. (4) is infeasible for q2 in 22-62 deg.
+  const auto arm = test_arm();
+  HolzbaurData data = make_holzbaur_data(*arm);
+  LiaoTask task;
+  const LiaoNullSpace ns = LiaoNullSpace::tabulate(*arm, task, 30 * M_PI / 180, 60 * M_PI / 180, 7);
+  REQUIRE(ns.nodes().size() == 7);
+  const Eigen::Vector3d f = liao_force_in_thorax_N(task);
+  for (std::size_t k = 0; k < ns.nodes().size(); ++k) {
+    const Eigen::Matrix<double, 5, 1> q = ns.node_params()[k].q;
+    INFO("q2 = " << ns.nodes()[k] * 180 / M_PI << " deg, q = " << q.transpose() * 180 / M_PI);
+    CHECK(liao_elbow_side_m(*arm, data, q) > 0.05);
+    const Eigen::Vector3d elbow = body_pose(*arm, Eigen::VectorXd(q), "ulna").p_TB;
+    CHECK(elbow.z() > 0.15);                              // right of the midline (lateral), outside the thorax
+    CHECK(q(0) <= arm->range_max()[0]);                   // elv_angle within the file's range
+    CHECK(liao_force_min_residual_Nm(ns.node_params()[k], f).norm() < 1e-4);  // force control feasible
+  }
+  // the medial branch is still available as a choice, and its elbow is medial
+  task.branch = LiaoElbowBranch::medial;
+  const LiaoNullSpace nm = LiaoNullSpace::tabulate(*arm, task, 30 * M_PI / 180, 60 * M_PI / 180, 7);
+  for (const auto& p : nm.node_params()) CHECK(liao_elbow_side_m(*arm, data, p.q) < -0.05);
+  // where force control is infeasible the diagnostic says so (and Ipopt agrees)
+  const Eigen::Matrix<double, 5, 1> r = liao_force_min_residual_Nm(nm.node_params()[0], f);
+  CHECK(r.norm() > 0.5);
+}
+
+TEST_CASE("liao_force_min_residual_matches_feasibility", "[liao]") {
+  const auto arm = test_arm();
+  HolzbaurData data = make_holzbaur_data(*arm);
+  const LiaoPostureParams p = liao_posture_params(*arm, data, test_q());
+  // feasible by construction: b = A alpha* for a box-interior alpha*
+  LiaoPostureParams q = p;
+  const Eigen::VectorXd a_star = Eigen::VectorXd::LinSpaced(arm->num_muscles(), 0.1, 0.7);
+  q.J_m.setZero();
+  q.g_Nm = p.R_m.transpose() * a_star.cwiseProduct(p.f0m_N);
+  Eigen::VectorXd a;
+  CHECK(liao_force_min_residual_Nm(q, Eigen::Vector3d::Zero(), &a).norm() < 1e-6);
+  CHECK(a.minCoeff() >= 0.0);
+  CHECK(a.maxCoeff() <= 1.0);
+  // infeasible: beyond every muscle's capacity in one joint
+  q.g_Nm(3) += 1e4;
+  const Eigen::Matrix<double, 5, 1> r = liao_force_min_residual_Nm(q, Eigen::Vector3d::Zero());
+  CHECK(r.norm() > 1e3);
+  CHECK(std::abs(r(3)) > 1e3);
+}
+
 TEST_CASE("liao_controllers_satisfy_force_equality_and_stability", "[liao]") {
   LiaoStudyConfig cfg;
   cfg.arm.osim_path = holzbaur2005_default_osim_path();
@@ -160,12 +213,23 @@ TEST_CASE("liao_controllers_satisfy_force_equality_and_stability", "[liao]") {
   CHECK(b.force_residual_Nm < 1e-5);  // eq. (4) at the exact posture
   CHECK(b.alpha.minCoeff() >= -1e-8);
   CHECK(b.alpha.maxCoeff() <= 1 + 1e-8);
+  CHECK(b.analysis.positive_count == 1);  // the minimal-PE baseline is unstable (paper: one positive)
   const LiaoSolution s = solve_liao_proposed(rc->ctx, cfg.controller);
   REQUIRE(s.ipopt.success);
-  CHECK(s.force_residual_Nm < 1e-3);  // at the exact posture (the optimiser used the spline)
+  CHECK(s.spline_status != "");        // spline solve, then the exact polish
+  CHECK(s.force_residual_Nm < 1e-5);   // eq. (4) at the exact posture
   CHECK(s.analysis.eigenvalues(0) < 0);
   CHECK(s.analysis.positive_count == 0);
-  CHECK(s.analysis.eigenvalues(0) <= -0.05 + 0.02);  // margin (spline vs exact)
+  CHECK(s.analysis.eigenvalues(0) <= -0.05 + 1e-6);  // the margin holds at the exact posture
+  CHECK(s.alpha.minCoeff() >= -1e-8);
+  CHECK(s.alpha.maxCoeff() <= 1 + 1e-8);
+  // without the polish the spline optimum is reported as is
+  LiaoControllerSettings raw = cfg.controller;
+  raw.polish_exact = false;
+  const LiaoSolution u = solve_liao_proposed(rc->ctx, raw);
+  REQUIRE(u.ipopt.success);
+  CHECK(u.spline_status == "");
+  CHECK(u.q2_rad == Approx(s.q2_rad).margin(1e-9));
 }
 
 TEST_CASE("liao_infeasible_task_reports_ipopt_status", "[liao]") {
@@ -187,6 +251,64 @@ TEST_CASE("liao_infeasible_task_reports_ipopt_status", "[liao]") {
   CHECK_FALSE(s.ipopt.success);
 }
 
+TEST_CASE("liao_study_records_ipopt_failures_and_goes_on", "[liao]") {
+  // issue 7: a failed solve is recorded with Ipopt's status, never as numbers,
+  // and the study (and the map's other points) go on.
+  LiaoStudyConfig cfg;
+  cfg.arm.osim_path = holzbaur2005_default_osim_path();
+  cfg.task.f_des_L_N = Eigen::Vector3d(0, 0, 3000.0);  // infeasible everywhere
+  cfg.task.q2_min_rad = 30 * M_PI / 180;
+  cfg.task.q2_max_rad = 60 * M_PI / 180;
+  cfg.null_space_nodes = 7;
+  cfg.controller.ipopt.max_iter = 100;
+  cfg.plots = false;
+  cfg.timing_repeats = 0;
+  cfg.scan_step_deg = 15.0;
+  cfg.proposed_starts_deg = {50.0, 35.0};
+  cfg.map.enabled = true;
+  cfg.map.lateral_m = {0.0};
+  cfg.map.anterior_m = {0.27};
+  cfg.map.vertical_m = {-0.05};
+  cfg.map.force_N = {30.0, 3000.0};
+  cfg.map.nodes = 7;
+  cfg.map.threads = 1;
+  const std::string out = (std::filesystem::temp_directory_path() / "fesarm_test_liao_failures").string();
+  std::filesystem::remove_all(out);
+  LiaoStudyResult r;
+  REQUIRE_NOTHROW(r = run_liao_study(cfg, out));
+  CHECK_FALSE(r.baseline.ipopt.success);
+  CHECK_FALSE(r.proposed.ipopt.success);
+  auto slurp = [](const std::string& path) {
+    std::ifstream in(path);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  const std::string sol = slurp(out + "/solutions.csv");
+  INFO(sol);
+  CHECK(sol.find("baseline," + r.baseline.ipopt.status_name + ",0,") != std::string::npos);
+  CHECK(sol.find("proposed," + r.proposed.ipopt.status_name + ",0,") != std::string::npos);
+  CHECK(sol.find("Solve_Succeeded") == std::string::npos);
+  CHECK(sol.find("nan") != std::string::npos);  // numbers of failed solves are not written as results
+  const std::string eig = slurp(out + "/eigen.csv");
+  CHECK(eig.find("baseline") == std::string::npos);
+  const std::string starts = slurp(out + "/proposed_starts.csv");
+  CHECK(std::count(starts.begin(), starts.end(), '\n') == 3);  // header + both starts
+  const std::string scan = slurp(out + "/scan_q2.csv");
+  CHECK(std::count(scan.begin(), scan.end(), '\n') == 4);  // 30, 45, 60 deg
+  // the map: the 30 N point is solved, the 3000 N point records its status
+  REQUIRE(r.map.size() == 2);
+  CHECK(r.map[0].status == "ok");
+  CHECK(r.map[0].baseline_status == "Solve_Succeeded");
+  CHECK(r.map[0].baseline_positive >= 0);
+  CHECK(r.map[1].status == "ok");
+  CHECK(r.map[1].baseline_status != "Solve_Succeeded");
+  CHECK(std::isnan(r.map[1].baseline_cost));
+  CHECK(std::isnan(r.map[1].proposed_cost));
+  CHECK_FALSE(r.map[1].proposed_status.empty());
+  const std::string map = slurp(out + "/map.csv");
+  CHECK(map.find(r.map[1].baseline_status) != std::string::npos);
+  std::filesystem::remove_all(out);
+}
+
 TEST_CASE("liao_config_errors_name_key_and_value", "[liao]") {
   const std::string good = "[task]\ntool_length_m = 0.1\n";
   CHECK_NOTHROW(read_liao_study_config(Config::from_string(good, "t.toml")));
@@ -196,6 +318,11 @@ TEST_CASE("liao_config_errors_name_key_and_value", "[liao]") {
                     Catch::Contains("task.tool_length_m") && Catch::Contains("-1") && Catch::Contains("t.toml"));
   CHECK_THROWS_WITH(read_liao_study_config(Config::from_string("[stiffness]\ntendon_force_scale = \"half\"\n", "t.toml")),
                     Catch::Contains("tendon_force_scale"));
+  CHECK_THROWS_WITH(read_liao_study_config(Config::from_string("[null_space]\nbranch = \"up\"\n", "t.toml")),
+                    Catch::Contains("null_space.branch") && Catch::Contains("up"));
+  CHECK(read_liao_study_config(Config::from_string("[null_space]\nbranch = \"medial\"\n", "t.toml")).task.branch ==
+        LiaoElbowBranch::medial);
+  CHECK(read_liao_study_config(Config::from_string(good, "t.toml")).task.branch == LiaoElbowBranch::lateral);
   CHECK_THROWS_WITH(read_liao_study_config(Config::from_string("[task]\ntarget_m = [0.0, 0.27]\n", "t.toml")),
                     Catch::Contains("task.target_m"));
   CHECK_THROWS_WITH(read_liao_study_config(Config::from_string("[null_space]\nq2_min_deg = 50.0\nq2_max_deg = 40.0\n", "t.toml")),
