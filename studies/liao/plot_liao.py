@@ -74,14 +74,18 @@ fig.savefig(os.path.join(out, "fig4_projections.png"), dpi=120)
 sp = os.path.join(out, "scan_q2.csv")
 if os.path.exists(sp):
     sc = rows("scan_q2.csv")
-    fig, ax = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    fig, ax = plt.subplots(3, 1, figsize=(7, 8), sharex=True)
     q = [float(r["q2_deg"]) for r in sc]
+    if "eq4_min_residual_Nm" in sc[0]:
+        ax[2].semilogy(q, [max(float(r["eq4_min_residual_Nm"]), 1e-12) for r in sc], "k.-")
+        ax[2].set_ylabel("min |eq. 4 residual| (N m)"); ax[2].grid(alpha=.3)
+        ax[2].set_title("force-control feasibility (0 <= alpha <= 1)", fontsize=9)
     ax[0].plot(q, [float(r["unconstrained_cost"]) for r in sc], "o-", color="0.5", label="eq. (13) at q2 (no stability)")
     ax[0].plot(q, [float(r["stable_cost"]) for r in sc], "s-", color="C3", label="eq. (12) with q2 fixed (stable)")
     ax[0].set_ylabel("cost |alpha|^2"); ax[0].legend(fontsize=8); ax[0].grid(alpha=.3)
     ax[1].plot(q, [float(r["unconstrained_lambda_max"]) for r in sc], "o-", color="0.5", label="lambda_max, no stability")
     ax[1].plot(q, [float(r["stable_lambda_max"]) for r in sc], "s-", color="C3", label="lambda_max, stable")
-    ax[1].axhline(0, color="k", lw=.5); ax[1].set_ylabel("N m/rad"); ax[1].set_xlabel("q2 (deg)"); ax[1].legend(fontsize=8); ax[1].grid(alpha=.3)
+    ax[1].axhline(0, color="k", lw=.5); ax[1].set_ylabel("N m/rad"); ax[2].set_xlabel("q2 (deg)"); ax[1].legend(fontsize=8); ax[1].grid(alpha=.3)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "cost_vs_q2.png"), dpi=120)
 
@@ -96,14 +100,17 @@ if os.path.exists(mp):
             if float(r["force_N"]) != F:
                 continue
             y, z = float(r["y_m"]), float(r["z_m"])
-            if r["status"] != "ok":
-                a.plot(y, z, "x", color="0.7")
+            ok_p = r["proposed_status"].startswith("Solve")
+            if r["status"] != "ok" or not r.get("baseline_status", "Solve").startswith("Solve"):
+                a.plot(y, z, "x", color="0.5", ms=10)  # baseline failed (status in map.csv)
+                if ok_p:
+                    a.annotate("P", (y, z), fontsize=7, ha="left", va="bottom")
                 continue
             unstable = int(r["baseline_positive"]) > 0
-            ratio = float(r["proposed_cost"]) / float(r["baseline_cost"]) if r["proposed_status"].startswith("Solve") else float("nan")
+            ratio = float(r["proposed_cost"]) / float(r["baseline_cost"]) if ok_p else float("nan")
             a.scatter(y, z, s=160, c="C3" if unstable else "C2", marker="o")
             a.annotate("fail" if math.isnan(ratio) else f"{ratio:.1f}x", (y, z), fontsize=7, ha="center", va="center")
-        a.set_title(f"|f| = {F:g} N (red: baseline unstable, x: baseline infeasible)", fontsize=9)
+        a.set_title(f"|f| = {F:g} N (red: baseline unstable; x: baseline failed, P: proposed solved)", fontsize=8)
         a.set_xlabel("y anterior (m)"); a.set_ylabel("z up (m)")
     fig.suptitle("Stability map: baseline stability and proposed/baseline cost (x = 0)")
     fig.tight_layout()
