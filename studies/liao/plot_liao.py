@@ -110,9 +110,10 @@ if os.path.exists(mp):
             ratio = float(r["proposed_cost"]) / float(r["baseline_cost"]) if ok_p else float("nan")
             a.scatter(y, z, s=160, c="C3" if unstable else "C2", marker="o")
             a.annotate("fail" if math.isnan(ratio) else f"{ratio:.1f}x", (y, z), fontsize=7, ha="center", va="center")
-        a.set_title(f"|f| = {F:g} N (red: baseline unstable; x: baseline failed, P: proposed solved)", fontsize=8)
+        a.set_title(f"|f| = {F:g} N", fontsize=9)
         a.set_xlabel("y anterior (m)"); a.set_ylabel("z up (m)")
-    fig.suptitle("Stability map: baseline stability and proposed/baseline cost (x = 0)")
+    fig.suptitle("Stability map (x = 0): red = baseline unstable, green = stable, x = baseline failed (P: proposed solved);\n"
+                 "label = proposed/baseline cost", fontsize=10)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "map.png"), dpi=120)
 print("figures written to", out)
