@@ -12,9 +12,12 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 option(FESARM_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(FESARM_BUILD_BENCH "Build the benchmarks" ON)
+option(FESARM_BUILD_FUZZERS "Build the libFuzzer targets (clang; instruments the whole build)" OFF)
+set(FESARM_SANITIZE "" CACHE STRING "sanitizers for the whole build, e.g. address,undefined")
 set(FESARM_SKIP_SUBDIRS "" CACHE STRING "optional model/study/test subdirectories to leave out (;-list)")
 
 include(cmake/Dependencies.cmake)
+include(cmake/Sanitizers.cmake)
 
 # Layers; dependencies point down:
 #   studies -> optimisation -> engine -> muscles ;  arm_models -> engine
@@ -25,6 +28,9 @@ add_subdirectory(optimisation)
 add_subdirectory(studies)
 if(FESARM_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(FESARM_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()
 if(FESARM_BUILD_TESTS)
   enable_testing()

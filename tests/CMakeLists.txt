@@ -27,3 +27,16 @@ fesarm_add_test(test_planar_arm test_planar_arm.cpp)
 fesarm_add_test(test_cvode_with_simbody test_cvode_with_simbody.cpp)
 target_link_libraries(test_cvode_with_simbody PRIVATE ${CMAKE_DL_LIBS})
 fesarm_add_test(test_config test_config.cpp)
+
+# The fuzz targets' committed inputs, replayed in every build (tests/fuzz/).
+foreach(target osim_reader:osim config_reader:config)
+  string(REPLACE ":" ";" pair ${target})
+  list(GET pair 0 name)
+  list(GET pair 1 dir)
+  fesarm_add_test(test_fuzz_${name} fuzz/fuzz_${name}.cpp fuzz/replay_corpus.cpp)
+  target_compile_definitions(test_fuzz_${name} PRIVATE
+    FESARM_FUZZ_NAME="${name}"
+    FESARM_FUZZ_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${dir}"
+    FESARM_FUZZ_REGRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/${dir}")
+endforeach()
+target_link_libraries(test_fuzz_osim_reader PRIVATE fesarm::holzbaur2005)

@@ -4,6 +4,8 @@
 #include <Simbody.h>
 
 #include <algorithm>
+#include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <cmath>
@@ -284,7 +286,55 @@ OsimModel read_osim_model(const std::string& path) {
   return read_osim_model_from_string(ss.str(), path);
 }
 
+namespace {
+
+// The file must be well-formed UTF-8 without NUL bytes before SimTK::Xml
+// (TinyXML) sees it: TinyXML steps over a multi-byte sequence by its lead
+// byte's length alone, so a truncated sequence walks past the end of the
+// buffer (found by tests/fuzz/fuzz_osim_reader; regression input in
+// tests/fuzz/regressions/osim/).
+void require_utf8(const std::string& text, const std::string& source_name) {
+  const auto* p = reinterpret_cast<const unsigned char*>(text.data());
+  const std::size_t n = text.size();
+  int line = 1;
+  for (std::size_t i = 0; i < n;) {
+    const unsigned char b = p[i];
+    std::size_t len = 0;
+    std::uint32_t cp = 0, min_cp = 0;
+    if (b == 0) {
+      throw OsimError("'" + source_name + "': line " + std::to_string(line) + ": NUL byte at offset " +
+                      std::to_string(i) + " (not a text file?)");
+    } else if (b < 0x80) {
+      if (b == '\n') ++line;
+      ++i;
+      continue;
+    } else if ((b & 0xE0) == 0xC0) {
+      len = 2, cp = b & 0x1Fu, min_cp = 0x80;
+    } else if ((b & 0xF0) == 0xE0) {
+      len = 3, cp = b & 0x0Fu, min_cp = 0x800;
+    } else if ((b & 0xF8) == 0xF0) {
+      len = 4, cp = b & 0x07u, min_cp = 0x10000;
+    }
+    bool ok = len != 0 && i + len <= n;
+    for (std::size_t k = 1; ok && k < len; ++k) {
+      ok = (p[i + k] & 0xC0) == 0x80;
+      cp = (cp << 6) | (p[i + k] & 0x3Fu);
+    }
+    ok = ok && cp >= min_cp && cp <= 0x10FFFF && !(cp >= 0xD800 && cp <= 0xDFFF);
+    if (!ok) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "0x%02X", b);
+      throw OsimError("'" + source_name + "': line " + std::to_string(line) + ": invalid UTF-8 (byte " + hex +
+                      " at offset " + std::to_string(i) + ")");
+    }
+    i += len;
+  }
+}
+
+}  // namespace
+
 OsimModel read_osim_model_from_string(const std::string& text, const std::string& source_name) {
+  require_utf8(text, source_name);
   const LineIndex lines(text);
   Ctx c;
   c.source = source_name;

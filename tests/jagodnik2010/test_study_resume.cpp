@@ -79,7 +79,7 @@ void run_and_kill(const std::string& cfg, const std::string& out, int sig, int c
 
 }  // namespace
 
-TEST_CASE("the study resumes after kill -9 and SIGTERM with identical results", "[jagodnik][resume]") {
+TEST_CASE("the study resumes after kill -9, SIGTERM and SIGINT with identical results", "[jagodnik][resume]") {
   const std::string dir = make_tmp();
   const std::string cfg = dir + "/study.toml";
   std::ofstream(cfg) << kStudy;
@@ -89,7 +89,7 @@ TEST_CASE("the study resumes after kill -9 and SIGTERM with identical results", 
   const std::string gains = fesarm::read_file(dir + "/straight/gains.csv");
 
   int k = 0;
-  for (int sig : {SIGKILL, SIGTERM}) {
+  for (int sig : {SIGKILL, SIGTERM, SIGINT}) {
     const std::string out = dir + "/killed" + std::to_string(k++);
     run_and_kill(cfg, out, sig, 1, 150);  // inside the first optimisation
     run_and_kill(cfg, out, sig, 3, 300);  // inside the third
