@@ -64,6 +64,38 @@ TEST_CASE("Z-N design: ultimate gain is marginal, closed loops are stable, bandw
   }
 }
 
+// The paper's bandwidths 0.53/0.45/0.42/0.23/0.16 Hz have a shape (ratios of
+// neighbours 1.18, 1.07, 1.83, 1.44) that no ultimate-gain PD rule on eq. (21)
+// gives: between 0.07 and 0.4 the bandwidth always falls by > 30 %, between
+// 0.4 and 0.8 by < 40 % (studies/freeman_ilc/zn_search.py searches wider).
+// Also pins the default design to the independent Python computation.
+TEST_CASE("Z-N design: the default bandwidths, and no Z-N PD rule has the paper's bandwidth shape",
+          "[freeman][design]") {
+  DesignSettings d;
+  const double r[5] = {0.03, 0.07, 0.4, 0.8, 1.5};
+  const double python_default[5] = {0.654, 0.616, 0.420, 0.323, 0.246};  // zn_search.py, eq21 PD 0.8Ku Tu/8
+  for (int i = 0; i < 5; ++i) CHECK(design_closed_loop(d, r[i]).bandwidth_Hz == Approx(python_default[i]).margin(1e-3));
+  int rules = 0;
+  for (double kf : {0.2, 0.33, 0.5, 0.6, 0.8, 0.95})
+    for (double tf : {0.0, 0.05, 0.125, 0.2, 1.0 / 3.0, 0.5}) {
+      d.zn_kp_factor = kf;
+      d.zn_td_factor = tf;
+      double bw[5];
+      bool stable = true;
+      for (int i = 0; i < 5; ++i) {
+        const ClosedLoopModel m = design_closed_loop(d, r[i]);
+        stable = stable && m.A.eigenvalues().real().maxCoeff() < 0.0;
+        bw[i] = m.bandwidth_Hz;
+      }
+      if (!stable) continue;
+      ++rules;
+      INFO("Kp = " << kf << " Ku, Td = " << tf << " Tu");
+      CHECK(bw[1] / bw[2] > 1.3);  // paper 0.45/0.42 = 1.07
+      CHECK(bw[2] / bw[3] < 1.4);  // paper 0.42/0.23 = 1.83
+    }
+  CHECK(rules >= 30);
+}
+
 TEST_CASE("adjoint by time reversal is the transpose of the lifted plant: <Gu, e> = <u, G*e>", "[freeman][ilc]") {
   const DiscreteModel m = discretise_zoh(design_closed_loop(DesignSettings{}, 0.07), 0.02);
   const int N = 300;
