@@ -30,7 +30,7 @@ void write_design(const FreemanStudy& s, const std::string& out) {
   d.precision(8);
   bode.precision(8);
   d << "ratio_s,ultimate_gain,ultimate_period_s,Kp,Kd,bandwidth_Hz,peak_gain,"
-       "max_mismatch_criterion\n";
+       "max_mismatch_criterion,f_max_mismatch_Hz,mismatch_above_1_from_Hz,mismatch_above_1_to_Hz\n";
   std::vector<ClosedLoopModel> models;
   // eq. (23) with the design model in the adjoint and the matched model as
   // the plant: max over ω of |1 - β P(e^{jωT}) Pd*(e^{jωT})| (< 1: monotone)
@@ -40,13 +40,19 @@ void write_design(const FreemanStudy& s, const std::string& out) {
     models.push_back(design_closed_loop(s.design, r));
     const ClosedLoopModel& m = models.back();
     const DiscreteModel dm = discretise_zoh(m, s.ilc.sample_time_s);
-    double worst = 0.0;
+    // where it exceeds 1 (non-monotone there): the band [lo, hi] of the grid, NaN if nowhere
+    double worst = 0.0, f_worst = 0.0, lo = NAN, hi = NAN;
     for (int i = 1; i <= 2000; ++i) {
       const double w = M_PI / s.ilc.sample_time_s * i / 2000.0;
-      worst = std::max(worst, std::abs(1.0 - s.ilc.beta * evaluate(plant, w) * std::conj(evaluate(dm, w))));
+      const double c = std::abs(1.0 - s.ilc.beta * evaluate(plant, w) * std::conj(evaluate(dm, w)));
+      if (c > worst) worst = c, f_worst = w / (2 * M_PI);
+      if (c > 1.0 + 1e-9) {
+        if (std::isnan(lo)) lo = w / (2 * M_PI);
+        hi = w / (2 * M_PI);
+      }
     }
     d << r << ',' << m.ultimate_gain << ',' << m.ultimate_period_s << ',' << m.Kp << ',' << m.Kd << ','
-      << m.bandwidth_Hz << ',' << m.peak_gain << ',' << worst << '\n';
+      << m.bandwidth_Hz << ',' << m.peak_gain << ',' << worst << ',' << f_worst << ',' << lo << ',' << hi << '\n';
   }
   write_file_atomically(out + "/design.csv", d.str());
   bode << "f_Hz";

@@ -18,6 +18,15 @@ $BIN configs/freeman_ilc.toml --out $OUT/beyond/stiff_robot --fresh --set "$M" \
   --set robot.K_K1_Nm_per_rad=2000 --set robot.K_B1_Nms_per_rad=100
 $BIN configs/freeman_ilc.toml --out $OUT/beyond/intersection_target --fresh --set "$M" \
   --set robot.shoulder_target=intersection --set ilc.trials=5
+# the Z-N "some overshoot" row (0.33 Ku, Tu/3) instead of the PD row, all
+# five design models: with G as printed and the -3 dB bandwidth, the named
+# Z-N rule closest to the paper's bandwidths (zn_search.txt)
+$BIN configs/freeman_ilc.toml --out $OUT/zn_some_overshoot --fresh \
+  --set design.zn_kp_factor=0.33 --set design.zn_td_factor=0.3333333333333333
+/usr/bin/python3 studies/freeman_ilc/plot_freeman.py $OUT/zn_some_overshoot
 /usr/bin/python3 studies/freeman_ilc/plot_freeman.py $OUT
+# the search for the paper's bandwidths (independent of the C++ design code)
+/usr/bin/python3 studies/freeman_ilc/zn_search.py $OUT/zn_search.txt > /dev/null
 # keep the trials the figures use (1-5 and the last of the matched model)
-find $OUT -name 'trial_*.csv' ! -path "$OUT/model_r0.07/trial_0[1-5].csv" ! -path "$OUT/model_r0.07/trial_20.csv" -delete
+find $OUT -name 'trial_*.csv' ! -path "$OUT/model_r0.07/trial_0[1-5].csv" ! -path "$OUT/model_r0.07/trial_20.csv" \
+  ! -path "$OUT/zn_some_overshoot/model_r0.07/trial_0[1-5].csv" ! -path "$OUT/zn_some_overshoot/model_r0.07/trial_20.csv" -delete
