@@ -25,6 +25,9 @@ $BIN configs/freeman_ilc.toml --out $OUT/zn_some_overshoot --fresh \
   --set design.zn_kp_factor=0.33 --set design.zn_td_factor=0.3333333333333333
 /usr/bin/python3 studies/freeman_ilc/plot_freeman.py $OUT/zn_some_overshoot
 /usr/bin/python3 studies/freeman_ilc/plot_freeman.py $OUT
+# readings of the "l2 error norm" and the trial-1 velocity lag (matched model)
+/usr/bin/python3 studies/freeman_ilc/error_norms.py $OUT $OUT/error_norms.txt > /dev/null
+/usr/bin/python3 studies/freeman_ilc/error_norms.py $OUT/zn_some_overshoot $OUT/zn_some_overshoot/error_norms.txt > /dev/null
 # the search for the paper's bandwidths (independent of the C++ design code)
 /usr/bin/python3 studies/freeman_ilc/zn_search.py $OUT/zn_search.txt > /dev/null
 # keep the trials the figures use (1-5 and the last of the matched model)
