@@ -126,7 +126,7 @@ TEST_CASE("Simbody arm: B, C, J^T of eq. (5)-(6) against the Simbody constrained
   }
 }
 
-TEST_CASE("closed form: c2 is ½∂b3/∂ϑf; the printed eq. (6) c2 is not", "[freeman][arm]") {
+TEST_CASE("closed form: c2 is ½∂b3/∂ϑf, the printed eq. (6) c2 is not", "[freeman][arm]") {
   FreemanArmParameters p;
   for (double thf : {0.4, 1.0, 2.0}) {
     const double h = 1e-6;

@@ -200,7 +200,7 @@ TEST_CASE("checkpoint: text round trip, truncation detected", "[freeman][checkpo
   CHECK_THROWS_AS(checkpoint_from_text("garbage", "g"), std::runtime_error);
 }
 
-TEST_CASE("nonlinear plant: ILC reduces the error; a resumed run is bit-identical", "[freeman][checkpoint][plant]") {
+TEST_CASE("nonlinear plant: ILC reduces the error, a resumed run is bit-identical", "[freeman][checkpoint][plant]") {
   const FreemanStudy s = read_freeman_study(Config::from_string(kShortConfig, "short.toml"));
   const FreemanContext ctx(s);
   const DiscreteModel design = discretise_zoh(ctx.feedback, s.ilc.sample_time_s);
