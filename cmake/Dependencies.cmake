@@ -15,6 +15,7 @@ find_package(SUNDIALS 6 REQUIRED CONFIG)
 find_package(Simbody 3.7 REQUIRED CONFIG)
 find_package(tomlplusplus 3 REQUIRED CONFIG)
 find_package(CLI11 REQUIRED CONFIG)
+find_package(EXPAT REQUIRED)  # the .osim reader checks well-formedness before SimTK::Xml
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 find_package(Threads REQUIRED)

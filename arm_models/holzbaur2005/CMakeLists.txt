@@ -9,7 +9,7 @@ add_library(fesarm_holzbaur2005 STATIC
   arm_statics.cpp
   muscle_geometry.cpp)
 target_include_directories(fesarm_holzbaur2005 PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(fesarm_holzbaur2005 PUBLIC fesarm::engine)
+target_link_libraries(fesarm_holzbaur2005 PUBLIC fesarm::engine PRIVATE EXPAT::EXPAT)  # XML check before SimTK::Xml
 target_compile_definitions(fesarm_holzbaur2005 PRIVATE
   FESARM_HOLZBAUR2005_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 add_library(fesarm::holzbaur2005 ALIAS fesarm_holzbaur2005)

@@ -2,6 +2,7 @@
 // Every error names the element (with its name and line) and what is wrong;
 // supported-but-ignored content is collected in OsimModel::ignored.
 #include <Simbody.h>
+#include <expat.h>
 
 #include <algorithm>
 #include <cstdint>
@@ -10,10 +11,13 @@
 #include <fstream>
 #include <cmath>
 #include <functional>
+#include <limits>
+#include <memory>
 #include <optional>
 #include <regex>
 #include <set>
 #include <sstream>
+#include <type_traits>
 
 #include "arm_models/holzbaur2005/osim_model.h"
 
@@ -331,10 +335,30 @@ void require_utf8(const std::string& text, const std::string& source_name) {
   }
 }
 
+// The document must be well-formed XML (checked by expat) before TinyXML
+// parses it: TinyXML's error paths over-read the buffer on some malformed
+// documents (an unterminated tag at the end of the file, found by fuzzing;
+// regression inputs in tests/fuzz/regressions/osim/). Expat also gives the
+// line and column of the first error.
+void require_well_formed_xml(const std::string& text, const std::string& source_name) {
+  const std::unique_ptr<std::remove_pointer_t<XML_Parser>, decltype(&XML_ParserFree)> parser(
+      XML_ParserCreate("UTF-8"), &XML_ParserFree);
+  if (!parser) throw std::bad_alloc();
+  if (XML_Parse(parser.get(), text.data(), static_cast<int>(text.size()), XML_TRUE) != XML_STATUS_OK) {
+    throw OsimError("'" + source_name + "': malformed XML: line " +
+                    std::to_string(XML_GetCurrentLineNumber(parser.get())) + ", column " +
+                    std::to_string(XML_GetCurrentColumnNumber(parser.get()) + 1) + ": " +
+                    XML_ErrorString(XML_GetErrorCode(parser.get())));
+  }
+}
+
 }  // namespace
 
 OsimModel read_osim_model_from_string(const std::string& text, const std::string& source_name) {
   require_utf8(text, source_name);
+  if (text.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+    throw OsimError("'" + source_name + "': file too large (" + std::to_string(text.size()) + " bytes)");
+  require_well_formed_xml(text, source_name);
   const LineIndex lines(text);
   Ctx c;
   c.source = source_name;

@@ -66,6 +66,10 @@ TEST_CASE("osim_unreadable_or_not_xml_is_refused", "[reliability][osim]") {
   CHECK(error_of("<a>\n\x80</a>").find("line 2: invalid UTF-8 (byte 0x80 at offset 4)") != std::string::npos);
   CHECK(error_of(std::string("<a>\0</a>", 8)).find("NUL byte at offset 3") != std::string::npos);
   CHECK(error_of("<a>caf\xC3\xA9</a>").find("invalid UTF-8") == std::string::npos);  // valid UTF-8 passes this check
+  // Not well-formed XML: expat names line and column before TinyXML sees it
+  // (an unterminated tag at the end made TinyXML read past the buffer).
+  CHECK(error_of("<a>\n  <b></a>").find("malformed XML: line 2, column 8: mismatched tag") != std::string::npos);
+  CHECK(error_of(seed0 + "<optimal_fiber_le <").find("malformed XML: line") != std::string::npos);
   // Truncated in the middle of the file.
   const std::string seed = slurp(kSeed);
   CHECK(error_of(seed.substr(0, seed.size() / 2)).find("malformed XML") != std::string::npos);
