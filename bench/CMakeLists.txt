@@ -7,3 +7,6 @@ foreach(sub holzbaur2005)
     add_subdirectory(${sub})
   endif()
 endforeach()
+
+add_executable(bench_jagodnik_cost bench_jagodnik_cost.cpp)
+target_link_libraries(bench_jagodnik_cost PRIVATE fesarm::studies)

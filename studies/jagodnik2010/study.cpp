@@ -367,10 +367,23 @@ int run_jagodnik2010_study(const std::string& config_path, const std::string& ou
   std::string t4md = "| controller | test | error ° (paper / fesarm) | SS error ° (paper / fesarm) | effort N (paper / fesarm) | failed (paper / fesarm, of " +
                      std::to_string(cfg.evaluation_tasks) + ") |\n|---|---|---|---|---|---|\n";
   std::map<std::string, std::map<std::string, TestSummary>> table4;
+  const auto table4_start = std::chrono::steady_clock::now();
+  const std::size_t table4_runs = best.size() * cfg.tests.size();
+  std::size_t table4_done = 0;
   for (const auto& b : best)
     for (const std::string& test : cfg.tests) {
       const auto trials = run_trials(registry, study.arms_for(test, tasks.size()), b.gains, tasks, cfg.trial, cfg.threads);
       const TestSummary s = summarise(trials);
+      {  // progress: Table 4 on 1000 tasks takes minutes
+        ++table4_done;
+        const double elapsed_s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - table4_start).count();
+        const double eta_s = elapsed_s / table4_done * (table4_runs - table4_done);
+        std::printf("[table4] controller %s, %s: %d trials, %d failed (%zu of %zu, %.0f s, ETA %.0f s)\n",
+                    b.controller.c_str(), test.c_str(), s.trials, s.failed, table4_done, table4_runs, elapsed_s,
+                    eta_s);
+        std::fflush(stdout);
+      }
       table4[b.controller][test] = s;
       const auto* p = jagodnik2010_paper::table4(b.controller, test);
       const double fail_paper_scaled = p->failed * cfg.evaluation_tasks / 1000.0;

@@ -1,0 +1,76 @@
+// Benchmark (Release): evaluations per second of the Jagodnik 2010 cost
+// f(G) = f_error + W f_effort over the 12 training tasks (what every SA or
+// CMA-ES step costs), on 1 and 2 threads, and how much of a movement is the
+// per-trial model build. Gains: 2-parameter structure, the study's initial
+// point (Kp 1, Kd 0.2) and the CMA-ES optimum (Kp 0.956, Kd 0.136, committed
+// in studies/results/jagodnik2010/cmaes/gains.csv). Prints Markdown for
+// bench/RESULTS.md.
+//   build/bench/bench_jagodnik_cost [repetitions=5]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <vector>
+
+#include "arm_models/jagodnik2010_arm.h"
+#include "engine/model.h"
+#include "muscles/muscle_registry.h"
+#include "studies/jagodnik2010/controller_structure.h"
+#include "studies/jagodnik2010/reaching_tasks.h"
+#include "studies/jagodnik2010/trial_evaluation.h"
+
+using namespace fesarm;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+Eigen::MatrixXd two_parameter_gains(double kp, double kd) {
+  return gain_matrix(GainStructure::shared2, Eigen::Vector2d(kp, kd));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int reps = argc > 1 ? std::max(1, std::atoi(argv[1])) : 5;
+  MuscleRegistry registry;
+  register_builtin_muscles(registry);
+  const Jagodnik2010ArmOptions arm;
+  TrialSettings settings;  // T = 2 s, CVODE rtol 1e-6 (the study's defaults)
+  const auto tasks = training_tasks();
+
+  // Model build alone (run_trial builds one per movement).
+  const int builds = 200;
+  const auto tb = Clock::now();
+  for (int i = 0; i < builds; ++i) build_model(make_jagodnik2010_arm(arm, registry));
+  const double build_ms = 1e3 * seconds_since(tb) / builds;
+
+  std::printf("| gains (Kp, Kd) | threads | s per evaluation (12 movements) | evaluations/s | ms per movement |\n");
+  std::printf("|---|---|---|---|---|\n");
+  for (const auto& [kp, kd] : {std::pair{1.0, 0.2}, std::pair{0.956134, 0.136090}}) {
+    const Eigen::MatrixXd G = two_parameter_gains(kp, kd);
+    double cost1 = 0.0;
+    for (int threads : {1, 2}) {
+      std::vector<double> t;
+      double cost = 0.0;
+      for (int r = 0; r < reps; ++r) {
+        const auto t0 = Clock::now();
+        const auto trials = run_trials(registry, {arm}, G, tasks, settings, threads);
+        t.push_back(seconds_since(t0));
+        cost = pooled_cost(trials, 0.05).cost;
+      }
+      if (threads == 1) cost1 = cost;
+      if (cost != cost1) {
+        std::fprintf(stderr, "cost differs between 1 and 2 threads: %.17g vs %.17g\n", cost1, cost);
+        return 1;
+      }
+      std::sort(t.begin(), t.end());
+      const double med = t[t.size() / 2];
+      std::printf("| (%.3f, %.3f), cost %.4f | %d | %.3f | %.2f | %.1f |\n", kp, kd, cost, threads, med, 1.0 / med,
+                  1e3 * med * threads / tasks.size());
+    }
+  }
+  std::printf("\nbuild_model() of the arm: %.2f ms (once per movement), mean of %d builds\n", build_ms, builds);
+  return 0;
+}
