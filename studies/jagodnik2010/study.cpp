@@ -367,13 +367,28 @@ int run_jagodnik2010_study(const std::string& config_path, const std::string& ou
   std::string t4md = "| controller | test | error ° (paper / fesarm) | SS error ° (paper / fesarm) | effort N (paper / fesarm) | failed (paper / fesarm, of " +
                      std::to_string(cfg.evaluation_tasks) + ") |\n|---|---|---|---|---|---|\n";
   std::map<std::string, std::map<std::string, TestSummary>> table4;
+  std::string t4trials = "controller,test,task,start_phi1_deg,start_phi2_deg,target_phi1_deg,target_phi2_deg";
+  for (const auto& m : jagodnik2010_muscles()) t4trials += std::string(",strength_") + m.name;
+  t4trials += ",error_deg,ss_error_deg,effort_N,final_error_phi1_deg,final_error_phi2_deg,failed,integrated\n";
   const auto table4_start = std::chrono::steady_clock::now();
   const std::size_t table4_runs = best.size() * cfg.tests.size();
   std::size_t table4_done = 0;
   for (const auto& b : best)
     for (const std::string& test : cfg.tests) {
-      const auto trials = run_trials(registry, study.arms_for(test, tasks.size()), b.gains, tasks, cfg.trial, cfg.threads);
+      const auto arms = study.arms_for(test, tasks.size());
+      const auto trials = run_trials(registry, arms, b.gains, tasks, cfg.trial, cfg.threads);
       const TestSummary s = summarise(trials);
+      for (std::size_t i = 0; i < trials.size(); ++i) {  // one row per trial, for inspecting failures
+        const ReachingMetrics& m = trials[i].metrics;
+        const Jagodnik2010ArmOptions& a = arms.size() == 1 ? arms[0] : arms[i];
+        t4trials += b.controller + "," + test + "," + std::to_string(i);
+        for (int j = 0; j < 2; ++j) t4trials += "," + num(tasks[i].start_deg[j], 4);
+        for (int j = 0; j < 2; ++j) t4trials += "," + num(tasks[i].target_deg[j], 4);
+        for (double k : a.strength_scale) t4trials += "," + num(k, 4);
+        t4trials += "," + num(m.error_deg(), 4) + "," + num(m.steady_state_error_deg(), 4) + "," +
+                    num(m.effort_N(), 4) + "," + num(m.final_error_deg[0], 4) + "," + num(m.final_error_deg[1], 4) +
+                    "," + (m.failed || !trials[i].integrated ? "1" : "0") + "," + (trials[i].integrated ? "1" : "0") + "\n";
+      }
       {  // progress: Table 4 on 1000 tasks takes minutes
         ++table4_done;
         const double elapsed_s =
@@ -398,6 +413,7 @@ int run_jagodnik2010_study(const std::string& config_path, const std::string& ou
               (s.integration_failures ? " (" + std::to_string(s.integration_failures) + " integrator failures)" : "") + " |\n";
     }
   write_file_atomically((out / "table4.csv").string(), t4csv);
+  write_file_atomically((out / "table4_trials.csv").string(), t4trials);
 
   // 4. Figures: Fig. 4 and the Discussion's comparisons.
   // Fig. 4 is the 24-parameter controller; without it, the first one studied.
