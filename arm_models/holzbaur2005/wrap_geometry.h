@@ -318,13 +318,6 @@ WrapHit<T> wrap_torus(const V3<T>& p1, const V3<T>& p2, double R, double rt, int
   // Newton steps in T so that the derivatives of phi are exact).
   const V3<T> d = p2 - p1;
   const T dd = dot(d, d);
-  auto dist2 = [&](const T& phi) {
-    const V3<T> c(R * cos(phi), R * sin(phi), T(0.0));
-    const V3<T> w = c - p1;
-    const T t = dot(w, d) / dd;
-    const V3<T> e = w - t * d;
-    return dot(e, e);
-  };
   double best = 0.0, fbest = 1e300;
   for (int k = 0; k < 72; ++k) {
     const double phi = 2.0 * M_PI * k / 72.0;
