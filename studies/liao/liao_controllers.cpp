@@ -1,7 +1,9 @@
 #include "studies/liao/liao_controllers.h"
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include <Eigen/Eigenvalues>
 
@@ -117,12 +119,13 @@ LiaoSolution solve_liao_proposed(const LiaoContext& ctx, const LiaoControllerSet
   IpoptProblem prob;
   prob.x_lower = Eigen::VectorXd::Zero(n);
   prob.x_upper = Eigen::VectorXd::Ones(n);
-  prob.x_lower(m) = ns.q2_min();
-  prob.x_upper(m) = ns.q2_max();
+  prob.x_lower(m) = std::isnan(s.q2_lower_rad) ? ns.q2_min() : std::max(ns.q2_min(), s.q2_lower_rad);
+  prob.x_upper(m) = std::isnan(s.q2_upper_rad) ? ns.q2_max() : std::min(ns.q2_max(), s.q2_upper_rad);
+  if (prob.x_upper(m) < prob.x_lower(m)) throw std::invalid_argument("Liao proposed: empty q2 window");
   if (s.fix_q2) prob.x_lower(m) = prob.x_upper(m) = s.initial_q2_rad;
   prob.x0 = Eigen::VectorXd::Constant(n, s.initial_alpha);
   if (s.x0_alpha.size() == m) prob.x0.head(m) = s.x0_alpha.cwiseMax(0.0).cwiseMin(1.0);
-  prob.x0(m) = s.initial_q2_rad;
+  prob.x0(m) = std::min(std::max(s.initial_q2_rad, prob.x_lower(m)), prob.x_upper(m));  // start inside the bounds
   prob.g_lower = Eigen::VectorXd::Zero(kHolzbaurDofs + 1);
   prob.g_upper = Eigen::VectorXd::Zero(kHolzbaurDofs + 1);
   prob.g_lower(kHolzbaurDofs) = -1e20;
@@ -182,7 +185,7 @@ LiaoSolution solve_liao_proposed(const LiaoContext& ctx, const LiaoControllerSet
     sol.q2_rad = sol.ipopt.x(m);
   } else {
     sol.alpha = prob.x0.head(m);
-    sol.q2_rad = s.initial_q2_rad;
+    sol.q2_rad = prob.x0(m);
   }
   if (s.polish_exact && !s.fix_q2 && sol.ipopt.success) {
     LiaoControllerSettings ps = s;

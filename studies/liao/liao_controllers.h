@@ -31,6 +31,9 @@ struct LiaoControllerSettings {
   // optimum q2 with exact parameters (fix_q2 + exact_at_fixed_q2, warm start);
   // the reported solution then satisfies eq. (4) and the margin exactly
   bool polish_exact = true;
+  // optional q2 bounds of the proposed solve (NaN: the tabulated range); the
+  // study's proposed.q2_window_deg sets them around the baseline's q2
+  double q2_lower_rad = NAN, q2_upper_rad = NAN;
   Eigen::VectorXd x0_alpha;        // optional initial activations (else initial_alpha)
   IpoptSettings ipopt;
 };

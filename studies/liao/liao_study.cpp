@@ -8,6 +8,8 @@
 #include <iostream>
 #include <sstream>
 
+#include <Eigen/Eigenvalues>
+
 #include "engine/atomic_file.h"
 #include "optimisation/parallel.h"
 
@@ -46,6 +48,7 @@ LiaoStudyConfig read_liao_study_config(const Config& c) {
   s.controller.initial_alpha = c.number("proposed.initial_alpha", 1e-4, 0.0, 1.0);
   s.controller.stability_margin = c.number("proposed.stability_margin_Nm_per_rad", 0.0, 0.0, 1e4);
   s.controller.polish_exact = c.boolean("proposed.polish_exact", true);
+  s.proposed_q2_window_deg = c.number("proposed.q2_window_deg", 0.0, 0.0, 180.0);
   s.controller.ipopt.tol = c.number("ipopt.tol", 1e-8, 0.0, 1.0, true);
   s.controller.ipopt.constr_viol_tol = c.number("ipopt.constr_viol_tol", 1e-8, 0.0, 1.0, true);
   s.controller.ipopt.max_iter = static_cast<int>(c.integer("ipopt.max_iter", 500, 1, 100000));
@@ -78,6 +81,21 @@ std::unique_ptr<LiaoRunContext> make_liao_run_context(const LiaoStudyConfig& cfg
   return rc;
 }
 
+double liao_top_eigen_gap(const JointStiffness& K) {
+  const Matrix5d S = K.sum();
+  const Eigen::SelfAdjointEigenSolver<Matrix5d> es(0.5 * (S + S.transpose()));
+  return es.eigenvalues()(4) - es.eigenvalues()(3);  // ascending
+}
+
+LiaoControllerSettings liao_proposed_settings(const LiaoStudyConfig& cfg, double baseline_q2_rad) {
+  LiaoControllerSettings c = cfg.controller;
+  if (cfg.proposed_q2_window_deg > 0) {
+    c.q2_lower_rad = baseline_q2_rad - cfg.proposed_q2_window_deg * kDeg;
+    c.q2_upper_rad = baseline_q2_rad + cfg.proposed_q2_window_deg * kDeg;
+  }
+  return c;
+}
+
 LiaoMapPoint liao_map_point(const LiaoStudyConfig& base, const Eigen::Vector3d& p, double force) {
   LiaoMapPoint pt;
   pt.p_OE_L_m = p;
@@ -89,7 +107,9 @@ LiaoMapPoint liao_map_point(const LiaoStudyConfig& base, const Eigen::Vector3d& 
   try {
     auto rc = make_liao_run_context(cfg);
     // an Ipopt failure is recorded with its status (never as numbers) and the other controller still runs
-    const LiaoSolution b = solve_liao_baseline(rc->ctx, cfg.controller, liao_min_potential_q2(rc->ctx));
+    const double qg = liao_min_potential_q2(rc->ctx);
+    const LiaoSolution b = solve_liao_baseline(rc->ctx, cfg.controller, qg);
+    const LiaoControllerSettings pc = liao_proposed_settings(cfg, qg);
     pt.baseline_status = b.ipopt.status_name;
     if (b.ipopt.success) {
       pt.baseline_q2_deg = b.q2_rad / kDeg;
@@ -97,9 +117,9 @@ LiaoMapPoint liao_map_point(const LiaoStudyConfig& base, const Eigen::Vector3d& 
       pt.baseline_lambda_max = b.analysis.eigenvalues(0);
       pt.baseline_positive = b.analysis.positive_count;
     }
-    LiaoSolution s = solve_liao_proposed(rc->ctx, cfg.controller);
+    LiaoSolution s = solve_liao_proposed(rc->ctx, pc);
     for (std::size_t i = 1; i < cfg.proposed_starts_deg.size(); ++i) {  // best successful start
-      LiaoControllerSettings c = cfg.controller;
+      LiaoControllerSettings c = pc;
       c.initial_q2_rad = cfg.proposed_starts_deg[i] * kDeg;
       LiaoSolution t = solve_liao_proposed(rc->ctx, c);
       if (t.ipopt.success && (!s.ipopt.success || t.cost < s.cost)) s = std::move(t);
@@ -192,24 +212,41 @@ void write_null_space(const LiaoRunContext& rc, const std::string& out) {
   write_file_atomically(out + "/nullspace.csv", ns.str());
 }
 
-// Relative spline error of the eq. (4) right-hand side and f0m at the interval midpoints.
-double spline_error(const LiaoRunContext& rc) {
+}  // namespace
+
+std::vector<LiaoSplineError> liao_spline_errors(const LiaoRunContext& rc) {
   HolzbaurData data = make_holzbaur_data(*rc.arm);
   const Eigen::Vector3d f = liao_force_in_thorax_N(rc.ctx.task);
-  double worst = 0;
+  std::vector<LiaoSplineError> err;
+  for (const char* name : {"q", "R", "dR_dq", "f0m", "g", "dg_dq", "J", "dJ_dq", "V", "eq4_rhs"})
+    err.push_back({name, 0.0, NAN});
+  auto rel = [](const Eigen::MatrixXd& s, const Eigen::MatrixXd& e) {
+    return (s - e).norm() / std::max(e.norm(), 1e-12);
+  };
+  // the derivative tables stacked over the coordinates (one quantity each)
+  auto stack = [](const auto& mats) {
+    Eigen::MatrixXd out(mats[0].rows(), mats[0].cols() * static_cast<int>(mats.size()));
+    for (std::size_t c = 0; c < mats.size(); ++c) out.middleCols(static_cast<int>(c) * mats[0].cols(), mats[0].cols()) = mats[c];
+    return out;
+  };
   const auto& q2 = rc.null_space.nodes();
-  for (std::size_t k = 0; k + 1 < q2.size(); k += 3) {
+  for (std::size_t k = 0; k + 1 < q2.size(); ++k) {  // every interval midpoint
     const double x = 0.5 * (q2[k] + q2[k + 1]);
     const LiaoPostureParams s = rc.null_space.interpolate(x);
     const LiaoPostureParams e = liao_exact_params(*rc.arm, data, rc.ctx.task, rc.null_space, x);
     const Eigen::VectorXd bs = s.g_Nm + s.J_m.transpose() * f, be = e.g_Nm + e.J_m.transpose() * f;
-    worst = std::max(worst, (bs - be).norm() / std::max(be.norm(), 1e-9));
-    worst = std::max(worst, (s.R_m - e.R_m).norm() / e.R_m.norm());
+    const double r[] = {rel(s.q, e.q), rel(s.R_m, e.R_m), rel(stack(s.dR_m), stack(e.dR_m)), rel(s.f0m_N, e.f0m_N),
+                        rel(s.g_Nm, e.g_Nm), rel(s.dg_Nm, e.dg_Nm), rel(s.J_m, e.J_m),
+                        rel(stack(s.dJ_m), stack(e.dJ_m)), std::abs(s.V_J - e.V_J) / std::max(std::abs(e.V_J), 1e-12),
+                        rel(bs, be)};
+    for (std::size_t i = 0; i < err.size(); ++i)
+      if (r[i] > err[i].max_rel_error) {
+        err[i].max_rel_error = r[i];
+        err[i].at_q2_deg = x / kDeg;
+      }
   }
-  return worst;
+  return err;
 }
-
-}  // namespace
 
 LiaoStudyResult run_liao_study(const LiaoStudyConfig& cfg, const std::string& out) {
   std::filesystem::create_directories(out);
@@ -218,16 +255,20 @@ LiaoStudyResult run_liao_study(const LiaoStudyConfig& cfg, const std::string& ou
   LiaoStudyResult r;
   r.table_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   write_null_space(*rc, out);
-  r.spline_max_rel_error = spline_error(*rc);
-  r.baseline = solve_liao_baseline(rc->ctx, cfg.controller, liao_min_potential_q2(rc->ctx));
-  r.proposed = solve_liao_proposed(rc->ctx, cfg.controller);
+  r.spline_errors = liao_spline_errors(*rc);
+  for (const LiaoSplineError& e : r.spline_errors)
+    if (e.quantity == "R" || e.quantity == "eq4_rhs") r.spline_max_rel_error = std::max(r.spline_max_rel_error, e.max_rel_error);
+  const double qg = liao_min_potential_q2(rc->ctx);
+  r.baseline = solve_liao_baseline(rc->ctx, cfg.controller, qg);
+  const LiaoControllerSettings pc = liao_proposed_settings(cfg, qg);
+  r.proposed = solve_liao_proposed(rc->ctx, pc);
   {
     // further starts (local minima, paper sec. IV-A): the lowest-cost successful solve is reported
     std::ostringstream st;
     st.precision(8);
     st << "start_q2_deg,ipopt_status,q2_deg,cost,lambda_max\n";
     for (std::size_t i = 0; i < cfg.proposed_starts_deg.size(); ++i) {
-      LiaoControllerSettings c = cfg.controller;
+      LiaoControllerSettings c = pc;
       c.initial_q2_rad = cfg.proposed_starts_deg[i] * kDeg;
       LiaoSolution s;
       try {
@@ -244,7 +285,8 @@ LiaoStudyResult run_liao_study(const LiaoStudyConfig& cfg, const std::string& ou
     write_file_atomically(out + "/proposed_starts.csv", st.str());
   }
   std::vector<double> times;
-  for (int i = 0; i < cfg.timing_repeats; ++i) times.push_back(solve_liao_proposed(rc->ctx, cfg.controller).wall_time_s);
+  for (int i = 0; i < cfg.timing_repeats; ++i) times.push_back(solve_liao_proposed(rc->ctx, pc).wall_time_s);
+  if (r.proposed.ipopt.success) r.proposed_top_eigen_gap = liao_top_eigen_gap(r.proposed.K);
   if (!times.empty()) {
     std::sort(times.begin(), times.end());
     r.proposed_median_time_s = times[times.size() / 2];
@@ -300,12 +342,23 @@ LiaoStudyResult run_liao_study(const LiaoStudyConfig& cfg, const std::string& ou
   }
   std::ostringstream s;
   s.precision(8);
-  s << "spline_max_relative_error = " << r.spline_max_rel_error << "\n";
+  s << "spline_max_relative_error = " << r.spline_max_rel_error << "  # max over R and eq4_rhs, every midpoint\n";
+  s << "proposed_top_eigenvalue_gap_Nm_per_rad = " << r.proposed_top_eigen_gap
+    << "  # lambda_1 - lambda_2 of sym(K_sum) at the proposed optimum\n";
+  if (cfg.proposed_q2_window_deg > 0) {
+    s << "proposed_q2_window_deg = [" << (qg / kDeg - cfg.proposed_q2_window_deg) << ", "
+      << (qg / kDeg + cfg.proposed_q2_window_deg) << "]  # variant: q2 held near the baseline's\n";
+  }
   s << "null_space_table_time_s = " << r.table_time_s << "\n";
   s << "proposed_solve_time_s_median = " << r.proposed_median_time_s << "\n";
   s << "proposed_solve_time_s_max = " << r.proposed_max_time_s << "\n";
   s << "timing_repeats = " << cfg.timing_repeats << "\n";
   s << "null_space_q2_deg = [" << rc->null_space.q2_min() / kDeg << ", " << rc->null_space.q2_max() / kDeg << "]\n";
+  s << "\n# spline error at every interval midpoint, per tabulated quantity:\n"
+       "# max |spline - exact| / |exact| (Frobenius norms) and the q2 where it occurs\n";
+  s << "[spline_error]\n";
+  for (const LiaoSplineError& e : r.spline_errors)
+    s << e.quantity << " = { max_relative = " << e.max_rel_error << ", at_q2_deg = " << e.at_q2_deg << " }\n";
   write_file_atomically(out + "/summary.toml", s.str());
   return r;
 }

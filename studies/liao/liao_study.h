@@ -26,6 +26,8 @@ struct LiaoStudyConfig {
   bool tendon_uses_file_F0 = true;
   LiaoControllerSettings controller;
   std::vector<double> proposed_starts_deg{50.0};  // best successful start is reported
+  // variant (0: off): the proposed q2 is kept within +-window of the baseline's q2
+  double proposed_q2_window_deg = 0.0;
   LiaoMapSettings map;
   bool plots = true;
   int timing_repeats = 5;
@@ -46,20 +48,43 @@ struct LiaoMapPoint {
   std::string proposed_status;  // Ipopt status of the best proposed start
 };
 
-struct LiaoStudyResult {
-  LiaoSolution baseline, proposed;
-  double spline_max_rel_error = 0;  // over midpoints, eq. (4) terms
-  double proposed_median_time_s = 0, proposed_max_time_s = 0;
-  double table_time_s = 0;          // null-space tabulation
-  std::vector<LiaoMapPoint> map;
-};
-
 struct LiaoRunContext {
   std::shared_ptr<const HolzbaurArm> arm;
   LiaoNullSpace null_space;
   LiaoContext ctx;
 };
+
+// Spline error of the null-space table: at every interval midpoint the
+// splined parameters against the exact ones (posture solve + model);
+// per quantity the largest relative error |spline - exact| / |exact|
+// (Frobenius norms over the quantity's entries) and the q2 where it occurs.
+struct LiaoSplineError {
+  std::string quantity;  // "q", "R", "dR_dq", "f0m", "g", "dg_dq", "J", "dJ_dq", "V", "eq4_rhs"
+  double max_rel_error = 0;
+  double at_q2_deg = NAN;
+};
+std::vector<LiaoSplineError> liao_spline_errors(const LiaoRunContext& rc);
+
+struct LiaoStudyResult {
+  LiaoSolution baseline, proposed;
+  double spline_max_rel_error = 0;  // over every midpoint, max over R and the eq. (4) right-hand side
+  std::vector<LiaoSplineError> spline_errors;  // per tabulated quantity
+  // proposed optimum: lambda_1 - lambda_2 of sym(K_sum) (lambda_max is smooth where this is > 0)
+  double proposed_top_eigen_gap = NAN;
+  double proposed_median_time_s = 0, proposed_max_time_s = 0;
+  double table_time_s = 0;          // null-space tabulation
+  std::vector<LiaoMapPoint> map;
+};
+
 std::unique_ptr<LiaoRunContext> make_liao_run_context(const LiaoStudyConfig& cfg);
+
+// lambda_1 - lambda_2 (the two largest eigenvalues) of sym(K_sum): the
+// stability constraint lambda_max <= -margin is differentiable where > 0.
+double liao_top_eigen_gap(const JointStiffness& K);
+
+// The controller settings of the proposed solve with the q2 window (if any)
+// around the baseline's q2 applied.
+LiaoControllerSettings liao_proposed_settings(const LiaoStudyConfig& cfg, double baseline_q2_rad);
 
 // Runs everything and writes DIR/{nullspace,solutions,activations,eigen,map}.csv.
 LiaoStudyResult run_liao_study(const LiaoStudyConfig& cfg, const std::string& out_dir);

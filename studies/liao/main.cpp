@@ -52,7 +52,9 @@ int main(int argc, char** argv) {
     print_solution(r.proposed);
     std::printf("null-space table %.3f s; proposed solve median %.3f s, max %.3f s\n", r.table_time_s,
                 r.proposed_median_time_s, r.proposed_max_time_s);
-    std::printf("spline max relative error (eq. 4 rhs, R) at midpoints: %.2e\n", r.spline_max_rel_error);
+    std::printf("spline max relative error at every midpoint (eq. 4 rhs, R): %.2e; per quantity:", r.spline_max_rel_error);
+    for (const auto& e : r.spline_errors) std::printf(" %s %.2e", e.quantity.c_str(), e.max_rel_error);
+    std::printf("\nproposed: lambda_1 - lambda_2 of sym(K_sum) = %.4g N m/rad\n", r.proposed_top_eigen_gap);
     int rc = 0;
     for (const fesarm::LiaoSolution* s : {&r.baseline, &r.proposed})
       if (!s->ipopt.success) {
