@@ -9,6 +9,8 @@
 #include <fstream>
 #include <iterator>
 
+#include <Eigen/Eigenvalues>
+
 #include "arm_models/holzbaur2005/arm_statics.h"
 #include "arm_models/holzbaur2005/muscle_geometry.h"
 #include "studies/liao/liao_study.h"
@@ -122,9 +124,30 @@ TEST_CASE("liao_stiffness_terms_match_fd_of_torque_balance", "[liao]") {
   CHECK((Kz - Eigen::Vector3d(300, 300, 0).asDiagonal().toDenseMatrix()).norm() < 1e-9);
   // K_sum is symmetric (used by the smooth stability constraint)
   CHECK((K.sum() - K.sum().transpose()).norm() < 1e-6 * K.sum().norm());
-  // eq. (15): eigenvalue = P_int + P_ext
+  // eq. (15) against an independent computation: K_int and K_ext assembled
+  // from the finite-difference Jacobians above (not from JointStiffness), the
+  // eigenpairs from a symmetric solver on their sum. Each returned v must be
+  // a unit eigenvector of that K for its (descending-sorted) eigenvalue, and
+  // P_int = v^T K_int v, P_ext = v^T K_ext v separately. (Their sum equals the
+  // eigenvalue by linearity, so checking the sum alone could not fail.)
   const StiffnessAnalysis a = analyse_stiffness(K);
-  for (int i = 0; i < 5; ++i) CHECK(a.P_int(i) + a.P_ext(i) == Approx(a.eigenvalues(i)).margin(1e-8));
+  const Matrix5d Ki_fd = Ks + Km + Kg, Ke_fd = Kj + Ktool, S_fd = 0.5 * (Ki_fd + Ke_fd + (Ki_fd + Ke_fd).transpose());
+  const Eigen::VectorXd lam_fd = Eigen::SelfAdjointEigenSolver<Matrix5d>(S_fd).eigenvalues().reverse();
+  const double scale = S_fd.norm();
+  for (int i = 0; i < 5; ++i) {
+    INFO("eigenpair " << i);
+    const Eigen::VectorXd v = a.eigenvectors.col(i);
+    CHECK(v.norm() == Approx(1.0).epsilon(1e-12));
+    CHECK(a.eigenvalues(i) == Approx(lam_fd(i)).margin(1e-5 * scale));
+    CHECK((S_fd * v - a.eigenvalues(i) * v).norm() < 1e-5 * scale);
+    CHECK(a.max_imag(i) < 1e-6 * scale);
+    CHECK(a.P_int(i) == Approx(v.dot(Ki_fd * v)).margin(1e-5 * scale));
+    CHECK(a.P_ext(i) == Approx(v.dot(Ke_fd * v)).margin(1e-5 * scale));
+    if (i > 0) CHECK(a.eigenvalues(i) <= a.eigenvalues(i - 1));  // least stable first
+  }
+  CHECK(a.positive_count == static_cast<int>((lam_fd.array() > 0).count()));
+  // the eigenvalue gap used to judge the smoothness of lambda_max
+  CHECK(liao_top_eigen_gap(K) == Approx(lam_fd(0) - lam_fd(1)).margin(1e-5 * scale));
 }
 
 TEST_CASE("liao_null_space_posture_satisfies_task", "[liao]") {
@@ -179,6 +202,44 @@ TEST_CASE("liao_null_space_is_the_lateral_elbow_branch", "[liao]") {
   CHECK(r.norm() > 0.5);
 }
 
+TEST_CASE("liao_spline_error_covers_every_midpoint_and_quantity", "[liao]") {
+  LiaoStudyConfig cfg;
+  cfg.arm.osim_path = holzbaur2005_default_osim_path();
+  cfg.task.q2_min_rad = 30 * M_PI / 180;
+  cfg.task.q2_max_rad = 60 * M_PI / 180;
+  cfg.null_space_nodes = 7;
+  auto rc = make_liao_run_context(cfg);
+  const std::vector<LiaoSplineError> err = liao_spline_errors(*rc);
+  REQUIRE(err.size() == 10);
+  // independently: the error of R and of f0m at each of the 6 midpoints; the
+  // reported maximum is the largest of them, at that midpoint
+  HolzbaurData data = make_holzbaur_data(*rc->arm);
+  const auto& q2 = rc->null_space.nodes();
+  double worst_R = 0, worst_f0m = 0, at_R = 0;
+  for (std::size_t k = 0; k + 1 < q2.size(); ++k) {
+    const double x = 0.5 * (q2[k] + q2[k + 1]);
+    const LiaoPostureParams s = rc->null_space.interpolate(x);
+    const LiaoPostureParams e = liao_exact_params(*rc->arm, data, rc->ctx.task, rc->null_space, x);
+    const double eR = (s.R_m - e.R_m).norm() / e.R_m.norm();
+    if (eR > worst_R) { worst_R = eR; at_R = x * 180 / M_PI; }
+    worst_f0m = std::max(worst_f0m, (s.f0m_N - e.f0m_N).norm() / e.f0m_N.norm());
+  }
+  auto find = [&](const std::string& name) {
+    for (const auto& e : err)
+      if (e.quantity == name) return e;
+    FAIL("no spline error for " << name);
+    return LiaoSplineError{};
+  };
+  CHECK(find("R").max_rel_error == Approx(worst_R).epsilon(1e-9));
+  CHECK(find("R").at_q2_deg == Approx(at_R).margin(1e-9));
+  CHECK(find("f0m").max_rel_error == Approx(worst_f0m).epsilon(1e-9));
+  for (const char* name : {"q", "dR_dq", "g", "dg_dq", "J", "dJ_dq", "V", "eq4_rhs"}) {
+    INFO(name);
+    CHECK(find(name).max_rel_error > 0);
+    CHECK(find(name).max_rel_error < 1);
+  }
+}
+
 TEST_CASE("liao_force_min_residual_matches_feasibility", "[liao]") {
   const auto arm = test_arm();
   HolzbaurData data = make_holzbaur_data(*arm);
@@ -216,20 +277,83 @@ TEST_CASE("liao_controllers_satisfy_force_equality_and_stability", "[liao]") {
   CHECK(b.analysis.positive_count == 1);  // the minimal-PE baseline is unstable (paper: one positive)
   const LiaoSolution s = solve_liao_proposed(rc->ctx, cfg.controller);
   REQUIRE(s.ipopt.success);
-  CHECK(s.spline_status != "");        // spline solve, then the exact polish
   CHECK(s.force_residual_Nm < 1e-5);   // eq. (4) at the exact posture
-  CHECK(s.analysis.eigenvalues(0) < 0);
   CHECK(s.analysis.positive_count == 0);
   CHECK(s.analysis.eigenvalues(0) <= -0.05 + 1e-6);  // the margin holds at the exact posture
   CHECK(s.alpha.minCoeff() >= -1e-8);
   CHECK(s.alpha.maxCoeff() <= 1 + 1e-8);
-  // without the polish the spline optimum is reported as is
+  // the polish is a small correction of the spline solution: costs within 5 %
+  CHECK(s.spline_cost == Approx(s.cost).epsilon(0.05));
+  // without the polish the spline optimum is reported as is, evaluated at the
+  // exact posture: the spline error then shows in eq. (4) (the polish exists
+  // because of it), and the polish changed the activations
   LiaoControllerSettings raw = cfg.controller;
   raw.polish_exact = false;
   const LiaoSolution u = solve_liao_proposed(rc->ctx, raw);
   REQUIRE(u.ipopt.success);
   CHECK(u.spline_status == "");
-  CHECK(u.q2_rad == Approx(s.q2_rad).margin(1e-9));
+  CHECK(u.cost == Approx(s.spline_cost).epsilon(1e-9));  // the same spline solve
+  CHECK(u.force_residual_Nm > 10 * s.force_residual_Nm);  // 46 nodes: 8.2e-6 vs 1.7e-7 N m
+  CHECK((u.alpha - s.alpha).norm() > 1e-6);
+}
+
+namespace {
+// The study as documented (configs/liao_push.toml, docs/liao_stability.md),
+// without plots, timing repeats or the q2 scan (none changes a result).
+LiaoStudyResult run_documented_push(const std::string& tag, std::vector<std::string> sets = {}) {
+  sets.insert(sets.end(), {"output.plots=false", "output.timing_repeats=0", "output.scan_step_deg=0.0"});
+  const LiaoStudyConfig cfg =
+      read_liao_study_config(Config::from_file(std::string(FESARM_SOURCE_DIR) + "/configs/liao_push.toml", sets));
+  const std::string out = (std::filesystem::temp_directory_path() / ("fesarm_test_liao_" + tag)).string();
+  std::filesystem::remove_all(out);
+  LiaoStudyResult r = run_liao_study(cfg, out);
+  std::filesystem::remove_all(out);
+  return r;
+}
+constexpr double kDegT = M_PI / 180.0;
+}  // namespace
+
+TEST_CASE("liao_study_paper_targets_regression", "[liao]") {
+  // The paper's targets (issue 5) as the study produces them.
+  const LiaoStudyResult r = run_documented_push("targets");
+  REQUIRE(r.baseline.ipopt.success);
+  REQUIRE(r.proposed.ipopt.success);
+  // baseline: q2 within +-6 deg of the paper's 16 deg, exactly one positive eigenvalue
+  CHECK(std::abs(r.baseline.q2_rad / kDegT - 16.0) <= 6.0);
+  CHECK(r.baseline.analysis.positive_count == 1);
+  // proposed: all five negative (with the margin, at the exact posture), q2 above the baseline's
+  CHECK(r.proposed.analysis.positive_count == 0);
+  CHECK(r.proposed.analysis.eigenvalues(0) <= -0.05 + 1e-6);
+  CHECK(r.proposed.q2_rad > r.baseline.q2_rad);
+  CHECK(r.proposed.force_residual_Nm < 1e-5);
+  // Cost ratio. The paper's target (1.5-3x) is MISSED by this model and is
+  // deliberately not asserted: along the lateral null space the cost of force
+  // control falls with elevation, so the stable optimum (q2 65.9 deg, at the
+  // DELT2 wrap switch) is cheaper than the minimal-PE baseline (19 deg):
+  // 0.7956 / 1.3112 = 0.607 (docs/liao_stability.md, "Results vs the paper").
+  // This pins that documented behaviour, so that a change in the physics (or
+  // the optimiser landing elsewhere) fails here and the doc gets revisited.
+  const double ratio = r.proposed.cost / r.baseline.cost;
+  INFO("baseline q2 " << r.baseline.q2_rad / kDegT << " cost " << r.baseline.cost << "; proposed q2 "
+                      << r.proposed.q2_rad / kDegT << " cost " << r.proposed.cost << "; ratio " << ratio);
+  CHECK(ratio == Approx(0.607).margin(0.02));
+  CHECK(r.baseline.cost == Approx(1.311).margin(0.01));
+  CHECK(r.proposed.q2_rad / kDegT == Approx(65.9).margin(1.0));
+  // lambda_max is a smooth constraint only where the top eigenvalue is simple:
+  // at the optimum it is separated from the next by 1.155 N m/rad (documented)
+  CHECK(r.proposed_top_eigen_gap > 0.5);
+  CHECK(r.proposed_top_eigen_gap == Approx(1.155).margin(0.05));
+  // spline error: measured at every midpoint for every tabulated quantity
+  REQUIRE(r.spline_errors.size() == 10);
+  for (const LiaoSplineError& e : r.spline_errors) {
+    INFO(e.quantity << " " << e.max_rel_error << " at " << e.at_q2_deg);
+    CHECK(std::isfinite(e.max_rel_error));
+    CHECK(e.max_rel_error > 0);     // the spline is not exact between nodes
+    CHECK(e.max_rel_error < 0.15);  // documented: the largest is dR/dq, 0.10
+    CHECK(e.at_q2_deg > 19.0);
+    CHECK(e.at_q2_deg < 90.0);
+  }
+  CHECK(r.spline_max_rel_error == Approx(0.0764).margin(0.005));
 }
 
 TEST_CASE("liao_infeasible_task_reports_ipopt_status", "[liao]") {

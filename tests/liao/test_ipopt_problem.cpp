@@ -1,0 +1,117 @@
+// The dense Ipopt wrapper (optimisation/ipopt_problem.*) on its own: a QP
+// with a known solution, an iteration limit and an infeasible problem, each
+// reported with Ipopt's status (the Liao controllers rely on this).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "optimisation/ipopt_problem.h"
+
+using namespace fesarm;
+
+namespace {
+
+IpoptProblem qp() {
+  // min (x0 - 3)^2 + (x1 - 2)^2 + x2^2
+  //   s.t. x0 + x1 + x2 >= 6,  x0 - x1 = 1,  -10 <= x <= 10, x0 <= 3.2
+  // (the unconstrained optimum (3, 2, 0) violates the sum: 5 < 6)
+  IpoptProblem p;
+  p.x_lower = Eigen::Vector3d(-10, -10, -10);
+  p.x_upper = Eigen::Vector3d(3.2, 10, 10);
+  p.x0 = Eigen::Vector3d(0, 0, 0);
+  p.g_lower = Eigen::Vector2d(6, 1);
+  p.g_upper = Eigen::Vector2d(1e20, 1);
+  p.f = [](const Eigen::VectorXd& x) { return std::pow(x(0) - 3, 2) + std::pow(x(1) - 2, 2) + x(2) * x(2); };
+  p.grad_f = [](const Eigen::VectorXd& x) { return Eigen::VectorXd(Eigen::Vector3d(2 * (x(0) - 3), 2 * (x(1) - 2), 2 * x(2))); };
+  p.g = [](const Eigen::VectorXd& x) { return Eigen::VectorXd(Eigen::Vector2d(x.sum(), x(0) - x(1))); };
+  p.jac_g = [](const Eigen::VectorXd&) {
+    Eigen::MatrixXd J(2, 3);
+    J << 1, 1, 1, 1, -1, 0;
+    return J;
+  };
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("liao_ipopt_problem_solves_a_qp_with_known_solution", "[liao][ipopt]") {
+  // Known solution (by hand): with x1 = x0 - 1 and x2 = 6 - x0 - x1 = 7 - 2 x0
+  // the objective is (x0-3)^2 + (x0-3)^2 + (7-2x0)^2, minimal at
+  // 4(x0-3) - 4(7-2x0) = 0 -> x0 = 10/3 > 3.2: the bound x0 <= 3.2 is active,
+  // so x = (3.2, 2.2, 0.6), objective 0.04 + 0.04 + 0.36 = 0.44.
+  const IpoptOutcome o = solve_with_ipopt(qp());
+  INFO(o.status_name);
+  CHECK(o.status_name == "Solve_Succeeded");
+  CHECK(o.status == 0);
+  CHECK(o.success);
+  REQUIRE(o.x.size() == 3);
+  CHECK(o.x(0) == Approx(3.2).margin(1e-6));
+  CHECK(o.x(1) == Approx(2.2).margin(1e-6));
+  CHECK(o.x(2) == Approx(0.6).margin(1e-6));
+  CHECK(o.objective == Approx(0.44).margin(1e-6));
+  REQUIRE(o.g.size() == 2);
+  CHECK(o.g(0) == Approx(6.0).margin(1e-6));
+  CHECK(o.g(1) == Approx(1.0).margin(1e-6));
+  CHECK(o.max_constraint_violation < 1e-7);
+  CHECK(o.iterations > 0);
+  // without the bound the interior optimum x0 = 10/3 is found
+  IpoptProblem p = qp();
+  p.x_upper(0) = 10;
+  const IpoptOutcome u = solve_with_ipopt(p);
+  CHECK(u.status_name == "Solve_Succeeded");
+  CHECK(u.x(0) == Approx(10.0 / 3).margin(1e-6));
+  CHECK(u.x(2) == Approx(1.0 / 3).margin(1e-6));
+}
+
+TEST_CASE("liao_ipopt_problem_reports_the_iteration_limit", "[liao][ipopt]") {
+  // Rosenbrock from (-1.2, 1) needs tens of iterations; 3 are not enough
+  IpoptProblem p;
+  p.x_lower = Eigen::Vector2d(-5, -5);
+  p.x_upper = Eigen::Vector2d(5, 5);
+  p.x0 = Eigen::Vector2d(-1.2, 1.0);
+  p.g_lower = p.g_upper = Eigen::VectorXd(0);
+  p.f = [](const Eigen::VectorXd& x) { return 100 * std::pow(x(1) - x(0) * x(0), 2) + std::pow(1 - x(0), 2); };
+  p.grad_f = [](const Eigen::VectorXd& x) {
+    return Eigen::VectorXd(Eigen::Vector2d(-400 * x(0) * (x(1) - x(0) * x(0)) - 2 * (1 - x(0)),
+                                           200 * (x(1) - x(0) * x(0))));
+  };
+  p.g = [](const Eigen::VectorXd&) { return Eigen::VectorXd(0); };
+  p.jac_g = [](const Eigen::VectorXd&) { return Eigen::MatrixXd(0, 2); };
+  IpoptSettings s;
+  s.max_iter = 3;
+  const IpoptOutcome o = solve_with_ipopt(p, s);
+  CHECK(o.status_name == "Maximum_Iterations_Exceeded");
+  CHECK_FALSE(o.success);
+  CHECK(o.iterations == 3);
+  REQUIRE(o.x.size() == 2);
+  CHECK((o.x - Eigen::Vector2d(1, 1)).norm() > 1e-3);  // not at the minimum
+  // with enough iterations the same problem is solved (the limit was the cause)
+  s.max_iter = 500;
+  const IpoptOutcome f = solve_with_ipopt(p, s);
+  CHECK(f.status_name == "Solve_Succeeded");
+  CHECK((f.x - Eigen::Vector2d(1, 1)).norm() < 1e-5);
+}
+
+TEST_CASE("liao_ipopt_problem_reports_an_infeasible_problem", "[liao][ipopt]") {
+  // x0 + x1 = 5 with 0 <= x <= 1: no feasible point
+  IpoptProblem p;
+  p.x_lower = Eigen::Vector2d(0, 0);
+  p.x_upper = Eigen::Vector2d(1, 1);
+  p.x0 = Eigen::Vector2d(0.5, 0.5);
+  p.g_lower = p.g_upper = Eigen::VectorXd::Constant(1, 5.0);
+  p.f = [](const Eigen::VectorXd& x) { return x.squaredNorm(); };
+  p.grad_f = [](const Eigen::VectorXd& x) { return Eigen::VectorXd(2 * x); };
+  p.g = [](const Eigen::VectorXd& x) { return Eigen::VectorXd::Constant(1, x.sum()); };
+  p.jac_g = [](const Eigen::VectorXd&) { return Eigen::MatrixXd::Ones(1, 2); };
+  const IpoptOutcome o = solve_with_ipopt(p);
+  INFO(o.status_name);
+  CHECK(o.status_name == "Infeasible_Problem_Detected");
+  CHECK_FALSE(o.success);
+  CHECK(o.max_constraint_violation > 2.9);  // at best x = (1, 1): 5 - 2 = 3
+  // inconsistent sizes are a programming error, not an Ipopt status
+  IpoptProblem bad = p;
+  bad.x_upper = Eigen::Vector3d(1, 1, 1);
+  CHECK_THROWS_AS(solve_with_ipopt(bad), std::invalid_argument);
+  CHECK(ipopt_status_name(12345) == "Ipopt_status_12345");
+}
