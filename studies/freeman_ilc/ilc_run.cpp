@@ -19,7 +19,7 @@ std::string fmt(double x) {
 }  // namespace
 
 std::string fnv1a_digest(const std::string& text) {
-  unsigned long long h = 1469598103934665603ull;
+  unsigned long long h = 14695981039346656037ull;  // offset basis 0xcbf29ce484222325
   for (unsigned char ch : text) {
     h ^= ch;
     h *= 1099511628211ull;
@@ -123,6 +123,7 @@ IlcCheckpoint run_ilc(const FreemanContext& ctx, const DiscreteModel& design, co
       norms << i + 1 << ',' << fmt(c.rms_hand_error_mm[i]) << ',' << fmt(c.rms_thf_error_deg[i]) << '\n';
     write_file_atomically((fs::path(o.out_dir) / "norms.csv").string(), norms.str());
     write_file_atomically(ck_path, to_text(c));
+    if (o.stop_requested && o.stop_requested()) break;
   }
   return c;
 }

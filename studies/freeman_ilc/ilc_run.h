@@ -5,6 +5,7 @@
 // The checkpoint (text, exact doubles, written with write_file_atomically)
 // holds the next trial's index, its input and the history of norms; a run
 // resumed from it continues bit-identically.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,9 @@ struct IlcRunOptions {
   int stop_after_trials = -1; // for tests: stop (as if killed) after this many trials of this run
   bool write_trials = true;
   std::string config_digest = "none";  // a checkpoint with another digest is not resumed
+  // Polled after every trial (after its checkpoint): true stops the run
+  // (SIGINT/SIGTERM in the CLI); rerunning resumes. Empty = never.
+  std::function<bool()> stop_requested;
 };
 
 // FNV-1a 64-bit digest (hex) of a text, stable across builds.

@@ -192,15 +192,31 @@ TEST_CASE("triceps: recruitment curve, activation dynamics and torque of eq. (9)
   CHECK(gmax <= h * (1 + 1e-9));
   CHECK(x[0] == Approx(h).epsilon(1e-3));
   (void)xd;
-  // Torque: g F_a(β, β̇) + F_p; force × moment arm = torque
-  const double beta = 2.0, bd = 0.3;
-  MusclePathState p2{tri.length_m(beta), -k.moment_arm_m * bd};
-  const double T = tri.torque_Nm(x, beta, bd);
-  CHECK(T == Approx(x[0] * freeman_fa_angle(k, beta) * freeman_fa_velocity(k, bd) + freeman_fp_Nm(k, beta, bd)));
-  CHECK(tri.force_N(x, p2) * k.moment_arm_m == Approx(T));
-  CHECK(freeman_fa_velocity(k, 0.5) < freeman_fa_velocity(k, 0.0));  // shortening weakens
-  CHECK(freeman_fa_angle(k, k.fa_beta_opt_rad) == Approx(1.0));
-  CHECK(freeman_fp_Nm(k, k.passive_rest_rad + 0.2, 0.0) < 0.0);     // passive flexes when stretched
+  // Torque of eq. (9) against the documented curves with the default
+  // constants written out (docs/freeman_ilc.md, Triceps): F_a =
+  // exp(-((β - 1.75)/1.2)²) max(0, 1 - 0.15 β̇), F_p = -0.5 (β - 1) - 0.05 β̇.
+  {
+    const double g[2] = {2.0, 0.0}, zero[2] = {0.0, 0.0};
+    // at the optimum angle and rest: the whole activation, plus F_p(1.75, 0) = -0.375
+    CHECK(tri.torque_Nm(g, 1.75, 0.0) == Approx(2.0 - 0.375).epsilon(1e-12));
+    // one width from the optimum, shortening at 2 rad/s: 2 e^{-1} · 0.7 - 0.5 · 1.95 - 0.1
+    CHECK(tri.torque_Nm(g, 2.95, 2.0) == Approx(2.0 * std::exp(-1.0) * 0.7 - 0.975 - 0.1).epsilon(1e-12));
+    // fast shortening (β̇ > 1/0.15): no active torque, only the passive part
+    CHECK(tri.torque_Nm(g, 1.0, 10.0) == Approx(-0.5).epsilon(1e-12));
+    // relaxed at the passive rest angle: no torque
+    CHECK(tri.torque_Nm(zero, 1.0, 0.0) == Approx(0.0).margin(1e-15));
+    // relaxed and stretched beyond rest: the passive elbow flexes (negative T_β)
+    CHECK(tri.torque_Nm(zero, 2.0, 0.0) == Approx(-0.5).epsilon(1e-12));
+    // the tendon force times the constant moment arm 0.02 m is the torque,
+    // with β and β̇ recovered from the path L = 0.30 - 0.02 β
+    MusclePathState p2{0.30 - 0.02 * 2.95, -0.02 * 2.0};
+    CHECK(tri.force_N(g, p2) * 0.02 == Approx(tri.torque_Nm(g, 2.95, 2.0)).epsilon(1e-12));
+  }
+  // h_IRC at the documented points: 40 µs threshold, smoothstep to 8 N m at
+  // 250 µs, so half way (145 µs) gives 4 N m
+  CHECK(freeman_h_irc_Nm(k, 145.0 / 300.0) == Approx(4.0).epsilon(1e-12));
+  CHECK(freeman_h_irc_Nm(k, 250.0 / 300.0) == Approx(8.0).epsilon(1e-12));
+  CHECK(freeman_h_irc_Nm(k, 39.0 / 300.0) == 0.0);
   // Out-of-range constants are rejected by the registry
   CHECK_THROWS_AS(registry.make("freeman_triceps", mp, {{"omega_n_radps", -1.0}}), std::invalid_argument);
 }

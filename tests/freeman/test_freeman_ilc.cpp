@@ -136,39 +136,94 @@ TEST_CASE("eq. (23): criterion < 1 up to Nyquist iff 0 < beta < 2 / max|P|^2", "
   CHECK(smax > 0.9 * peak);            // and approaches it as the horizon grows
 }
 
+// Linear plant = the matched model P_0.07 on the study's grid (Ts = 0.01 s,
+// N = 1250); the adjoint uses each design model. eq. (23) with the
+// mismatched model, max over ω up to Nyquist of |1 - β P Pd*|, is <= 1 for
+// 0.03, 0.07, 0.4 (monotone convergence) and 1.08-1.09 for 0.8 and 1.5
+// (design.csv): there the error in 0.2-0.4 Hz grows by up to 8-9 % per trial
+// once the rest has been learnt. Each case is asserted to behave as
+// predicted, so a mismatched model that stopped diverging fails too.
+namespace {
+struct LinearIlcRun {
+  double criterion = 0;    // max over ω of eq. (23) with the design model
+  std::vector<double> norms;  // ||e_k||, k = 0..trials-1
+  int first_increase = -1;    // first k with ||e_k|| > ||e_{k-1}||, -1 if none
+  double min_norm = 0;
+};
+LinearIlcRun run_linear_ilc(double design_ratio, double Ts, int N, int trials) {
+  DesignSettings d;
+  const DiscreteModel plant = discretise_zoh(design_closed_loop(d, 0.07), Ts);
+  const DiscreteModel design = discretise_zoh(design_closed_loop(d, design_ratio), Ts);
+  Eigen::VectorXd r(N);
+  for (int i = 0; i < N; ++i) r[i] = 1.0 - std::cos(M_PI * std::min(1.0, i / (0.75 * N)));  // smooth reach
+  IlcSettings s;
+  s.beta = 0.2;
+  const IlcUpdate update(design, s, N);
+  LinearIlcRun out;
+  for (int i = 1; i <= 4000; ++i) {
+    const double w = M_PI / Ts * i / 4000;
+    out.criterion = std::max(out.criterion, std::abs(1.0 - s.beta * evaluate(plant, w) * std::conj(evaluate(design, w))));
+  }
+  Eigen::VectorXd v = r;
+  for (int k = 0; k < trials; ++k) {
+    const Eigen::VectorXd e = r - simulate(plant, v);
+    out.norms.push_back(e.norm());
+    if (out.first_increase < 0 && k > 0 && out.norms[k] > out.norms[k - 1] * (1 + 1e-12)) out.first_increase = k;
+    v = update.next(v, e);
+  }
+  out.min_norm = *std::min_element(out.norms.begin(), out.norms.end());
+  return out;
+}
+}  // namespace
+
 TEST_CASE("adjoint ILC converges monotonically on a linear plant, matched and mismatched", "[freeman][ilc]") {
+  for (double design_ratio : {0.07, 0.03, 0.4, 0.8, 1.5}) {
+    const LinearIlcRun run = run_linear_ilc(design_ratio, 0.01, 1250, 400);
+    const std::vector<double>& n = run.norms;
+    INFO("design ratio " << design_ratio << ": eq. (23) max " << run.criterion << ", first increase at trial "
+                         << run.first_increase << ", norm 0/10/30/400: " << n[0] << " / " << n[10] << " / "
+                         << n[30] << " / " << n.back() << ", min " << run.min_norm);
+    if (design_ratio <= 0.4) {
+      CHECK(run.criterion <= 1.0 + 1e-3);
+      CHECK(run.first_increase == -1);  // monotone over all 400 trials
+      CHECK(n[30] < 0.2 * n[0]);
+    } else {
+      CHECK(run.criterion > 1.05);
+      CHECK(run.first_increase > 0);          // not monotone
+      CHECK(n[10] < 0.2 * n[0]);              // first it learns the slow error...
+      CHECK(n.back() > 10.0 * run.min_norm);  // ...then the band where eq. (23) > 1 grows (diverges)
+    }
+  }
+  // For the matched and the faster model the lifted map e_k -> e_{k+1} =
+  // (I - β G Gd^T) e_k is a contraction (monotone for every e, not just this r).
+  {
+    DesignSettings d;
+    const int N = 400;
+    const DiscreteModel plant = discretise_zoh(design_closed_loop(d, 0.07), 0.02);
+    for (double design_ratio : {0.07, 0.03}) {
+      const Eigen::MatrixXd L =
+          Eigen::MatrixXd::Identity(N, N) - 0.2 * lifted_matrix(plant, N) *
+                                                lifted_matrix(discretise_zoh(design_closed_loop(d, design_ratio), 0.02), N)
+                                                    .transpose();
+      CHECK(Eigen::JacobiSVD<Eigen::MatrixXd>(L).singularValues()[0] < 1.0 + 1e-9);
+    }
+  }
+  // Divergence needs a horizon long enough for the growing band: on an 8 s
+  // horizon (Ts = 0.02, N = 400) the 0.8 model is still non-monotone (the error
+  // grows for a while) but then converges; the 1.5 model diverges.
+  {
+    const LinearIlcRun r08 = run_linear_ilc(0.8, 0.02, 400, 400), r15 = run_linear_ilc(1.5, 0.02, 400, 400);
+    CHECK(r08.first_increase > 0);
+    CHECK(r08.norms[30] > r08.norms[10]);
+    CHECK(r08.norms.back() < 0.1 * r08.norms[30]);
+    CHECK(r15.norms.back() > 10.0 * r15.min_norm);
+  }
   DesignSettings d;
   const double Ts = 0.02;
   const int N = 400;
   const DiscreteModel plant = discretise_zoh(design_closed_loop(d, 0.07), Ts);
   Eigen::VectorXd r(N);
-  for (int i = 0; i < N; ++i) r[i] = 1.0 - std::cos(M_PI * std::min(1.0, i / 300.0));  // smooth reach
-  for (double design_ratio : {0.07, 0.03, 0.4, 0.8, 1.5}) {
-    const DiscreteModel design = discretise_zoh(design_closed_loop(d, design_ratio), Ts);
-    IlcSettings s;
-    s.beta = 0.2;
-    const IlcUpdate update(design, s, N);
-    // e_{k+1} = (I - β G Gd^T) e_k: monotone for every e iff this norm <= 1
-    const Eigen::MatrixXd L = Eigen::MatrixXd::Identity(N, N) -
-                              s.beta * lifted_matrix(plant, N) * lifted_matrix(design, N).transpose();
-    const double rho = Eigen::JacobiSVD<Eigen::MatrixXd>(L).singularValues()[0];
-    if (design_ratio <= 0.07) CHECK(rho < 1.001);  // matched and the faster model
-    Eigen::VectorXd v = r;
-    double prev = (r - simulate(plant, v)).norm();
-    const double first = prev;
-    bool monotone = true;
-    for (int k = 0; k < 30; ++k) {
-      const Eigen::VectorXd e = r - simulate(plant, v);
-      if (e.norm() > prev * (1 + 1e-12)) monotone = false;
-      prev = e.norm();
-      v = update.next(v, e);
-    }
-    INFO("design ratio " << design_ratio << ", ||I - beta G Gd^T|| = " << rho);
-    if (rho < 1.001) {
-      CHECK(monotone);
-      CHECK(prev < 0.2 * first);
-    }
-  }
+  for (int i = 0; i < N; ++i) r[i] = 1.0 - std::cos(M_PI * std::min(1.0, i / 300.0));
   // norm-optimal converges faster than the adjoint law with beta = 0.2
   IlcSettings no;
   no.algorithm = "norm_optimal";
@@ -189,12 +244,20 @@ TEST_CASE("checkpoint: text round trip, truncation detected", "[freeman][checkpo
   c.v = random_vector(7, 3);
   c.rms_hand_error_mm = {1.0 / 3.0, 2.5};
   c.rms_thf_error_deg = {0.1, 0.2};
+  c.config_digest = fnv1a_digest("[ilc]\nbeta = 0.2\n");
+  REQUIRE(c.config_digest.size() == 16);
   const IlcCheckpoint d = checkpoint_from_text(to_text(c), "mem");
   CHECK(d.next_trial == 2);
   CHECK(d.config_digest == c.config_digest);
+  CHECK(d.config_digest != IlcCheckpoint{}.config_digest);
   CHECK(d.v == c.v);  // exact doubles
-  CHECK(fnv1a_digest("a") != fnv1a_digest("b"));
   CHECK(d.rms_hand_error_mm == c.rms_hand_error_mm);
+  CHECK(d.rms_thf_error_deg == c.rms_thf_error_deg);
+  CHECK(to_text(d) == to_text(c));
+  // FNV-1a 64 against the published test vectors (offset basis; "a"; "foobar")
+  CHECK(fnv1a_digest("") == "cbf29ce484222325");
+  CHECK(fnv1a_digest("a") == "af63dc4c8601ec8c");
+  CHECK(fnv1a_digest("foobar") == "85944171f73967e8");
   const std::string t = to_text(c);
   CHECK_THROWS_WITH(checkpoint_from_text(t.substr(0, t.size() - 6), "cut.txt"), Catch::Contains("cut.txt"));
   CHECK_THROWS_AS(checkpoint_from_text("garbage", "g"), std::runtime_error);
