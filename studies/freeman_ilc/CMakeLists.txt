@@ -7,7 +7,8 @@ add_library(fesarm_freeman_ilc STATIC
   freeman_plant.cpp
   freeman_study.cpp
   ilc_trial.cpp
-  ilc_run.cpp)
+  ilc_run.cpp
+  linearisation_check.cpp)
 target_include_directories(fesarm_freeman_ilc PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fesarm_freeman_ilc PUBLIC fesarm::freeman fesarm::engine)
 add_library(fesarm::freeman_ilc ALIAS fesarm_freeman_ilc)
@@ -16,4 +17,4 @@ add_library(fesarm::freeman_ilc ALIAS fesarm_freeman_ilc)
 # the executable target is fesarm_freeman_cli with output name fesarm_freeman.
 add_executable(fesarm_freeman_cli main.cpp)
 set_target_properties(fesarm_freeman_cli PROPERTIES OUTPUT_NAME fesarm_freeman)
-target_link_libraries(fesarm_freeman_cli PRIVATE fesarm::freeman_ilc CLI11::CLI11)
+target_link_libraries(fesarm_freeman_cli PRIVATE fesarm::freeman_ilc fesarm::studies CLI11::CLI11)  # studies: stop_signal

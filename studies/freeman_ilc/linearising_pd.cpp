@@ -32,7 +32,8 @@ double LinearisingPD::vdot_radps(double t) const {
 }
 
 double LinearisingPD::w_Nm(double t, double thf, double thf_dot) const {
-  return Kp_ * (v_rad(t) - thf) + Kd_ * (vdot_radps(t) - thf_dot);  // C(s) = Kp + Kd s
+  const double w = Kp_ * (v_rad(t) - thf) + Kd_ * (vdot_radps(t) - thf_dot);  // C(s) = Kp + Kd s
+  return w_open_loop_ ? w + w_open_loop_(t) : w;
 }
 
 void LinearisingPD::compute(const ControllerInput& in, ControllerOutput& out) const {

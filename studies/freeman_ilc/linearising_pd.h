@@ -5,6 +5,7 @@
 // extended by the passive torque of eq. (9) mapped to ϑf (-F_p β'), which
 // the paper folds into F2 (sec. 3.2). v(t) is the ILC input (samples at Ts,
 // linearly interpolated; v replaces ϑf* as in eq. (22)).
+#include <functional>
 #include <vector>
 
 #include "arm_models/freeman/freeman_arm_parameters.h"
@@ -28,7 +29,10 @@ class LinearisingPD final : public Controller {
   void compute(const ControllerInput& in, ControllerOutput& out) const override;
   double v_rad(double t) const;
   double vdot_radps(double t) const;
-  double w_Nm(double t, double thf, double thf_dot) const;  // PD output
+  double w_Nm(double t, double thf, double thf_dot) const;  // PD output (+ open-loop w)
+  // An open-loop input added to w (Fig. 7: the linearised plant driven by a
+  // given w with Kp = Kd = 0). Empty = none.
+  void set_open_loop_w(std::function<double(double)> w) { w_open_loop_ = std::move(w); }
 
  private:
   FreemanArmParameters arm_;
@@ -37,6 +41,7 @@ class LinearisingPD final : public Controller {
   double Kp_, Kd_;
   std::vector<double> v_;
   double Ts_;
+  std::function<double(double)> w_open_loop_;
 };
 
 }  // namespace fesarm

@@ -2,6 +2,9 @@
 // Freeman et al. ILC of FES reaching in simulation: design models (Fig. 9),
 // convergence criterion (Fig. 10), reference (Fig. 11), and ILC trials on the
 // nonlinear Simbody plant with every design model (Fig. 12-14 data).
+// SIGINT/SIGTERM: the running trial finishes and is checkpointed, then the
+// program exits with code 130; rerunning the same command resumes (a second
+// signal kills at once; the checkpoints are written atomically either way).
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -14,6 +17,8 @@
 #include "engine/atomic_file.h"
 #include "studies/freeman_ilc/freeman_study.h"
 #include "studies/freeman_ilc/ilc_run.h"
+#include "studies/freeman_ilc/linearisation_check.h"
+#include "studies/stop_signal.h"
 
 using namespace fesarm;
 
@@ -134,7 +139,11 @@ int main(int argc, char** argv) {
     std::cout << "matched ratio (b3 + K_M2)/K_B2 = " << s.matched_ratio_s() << " s; feedback Kp = "
               << ctx.feedback.Kp << " N m/rad, Kd = " << ctx.feedback.Kd << " N m s/rad, bandwidth "
               << ctx.feedback.bandwidth_Hz << " Hz\n";
+    // Fig. 7: the linearising controller on the full plant vs G(s), open-loop w
+    write_file_atomically(out_dir + "/linearisation.csv",
+                          linearisation_csv(linearisation_check(ctx, reference_tracking_w(ctx))));
     if (design_only) return 0;
+    install_stop_signal_handlers();
     std::ostringstream summary;
     summary << "design_ratio_s,bandwidth_Hz";
     for (int k = 1; k <= s.ilc.trials; ++k) summary << ",trial_" << k << "_mm";
@@ -146,8 +155,14 @@ int main(int argc, char** argv) {
       o.out_dir = out_dir + "/model_" + ratio_label(r);
       o.resume = !fresh;
       o.config_digest = fnv1a_digest(digest_text + "\ndesign_ratio " + ratio_label(r));
+      o.stop_requested = stop_signal_received;
       if (fresh && fs::exists(o.out_dir + "/checkpoint.txt")) fs::remove(o.out_dir + "/checkpoint.txt");
       const IlcCheckpoint c = run_ilc(ctx, dm, o);
+      if (c.next_trial < s.ilc.trials) {
+        std::fprintf(stderr, "fesarm_freeman: interrupted after trial %d of design %s: checkpoint written; "
+                     "re-run the same command to resume\n", c.next_trial, ratio_label(r).c_str());
+        return 130;
+      }
       summary << r << ',' << m.bandwidth_Hz;
       for (double e : c.rms_hand_error_mm) summary << ',' << e;
       summary << '\n';

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Figures 9-14 of Freeman et al. from a fesarm_freeman output directory.
+"""Figures 7 and 9-14 of Freeman et al. from a fesarm_freeman output directory.
 Usage: /usr/bin/python3 plot_freeman.py OUT_DIR [MATCHED_LABEL]"""
 import csv
 import math
@@ -26,6 +26,29 @@ out = sys.argv[1]
 matched = sys.argv[2] if len(sys.argv) > 2 else "r0.07"
 _, design = read(os.path.join(out, "design.csv"))
 paper_bw = {0.03: 0.53, 0.07: 0.45, 0.4: 0.42, 0.8: 0.23, 1.5: 0.16}
+
+# Fig. 7: linearising controller on the full plant vs G(s), same open-loop w
+lin = os.path.join(out, "linearisation.csv")
+if os.path.exists(lin):
+    _, L = read(lin)
+    _, R = read(os.path.join(out, "reference.csv"))
+    fig, ax = plt.subplots(2, 1, figsize=(7, 6), sharex=True, gridspec_kw={"height_ratios": [3, 1.3]})
+    ax[0].plot(R["time_s"], [math.degrees(v) for v in R["thf_rad"]], "k:", lw=1, label="reference ϑf*")
+    ax[0].plot(L["time_s"], [math.degrees(v) for v in L["thf_full_rad"]], "b-", lw=2.5,
+               label="full model + linearising controller eq. (19)")
+    ax[0].plot(L["time_s"], [math.degrees(v) for v in L["thf_G_rad"]], "r--", lw=1.5, label="G(s), eq. (21)")
+    ax[0].set_ylabel("ϑf (deg)")
+    ax[0].legend(fontsize=8)
+    ax[0].set_title("Fig. 7: G(s) against the full arm model, open-loop w")
+    ax[1].plot(L["time_s"], [math.degrees(a - b) for a, b in zip(L["thf_full_rad"], L["thf_G_rad"])], "k-", lw=1)
+    ax[1].axhline(0, color="k", lw=0.5)
+    ax[1].set_ylabel("full - G (deg)")
+    ax[1].set_xlabel("time (s)")
+    w2 = ax[1].twinx()
+    w2.plot(L["time_s"], L["w_Nm"], color="0.6", lw=1)
+    w2.set_ylabel("w (N m)", color="0.5")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "fig07_linearisation.png"), dpi=120)
 
 # Fig. 9: Bode plots of the closed-loop design models
 head, bode = read(os.path.join(out, "bode.csv"))
@@ -137,17 +160,23 @@ bdir = os.path.join(out, "beyond")
 if os.path.isdir(bdir):
     fig, ax = plt.subplots(figsize=(7, 4.5))
     _, base = read(os.path.join(out, "model_" + matched, "norms.csv"))
-    ax.plot(base["trial"], base["rms_hand_error_mm"], "k-o", ms=3, label="nominal (adjoint, β = 0.2)")
-    for name in sorted(os.listdir(bdir)):
+    styles = ["o-", "s-", "^-", "v-", "D-", "x-", "+-", "*-"]
+    for i, name in enumerate(sorted(os.listdir(bdir))):
         p = os.path.join(bdir, name, "model_" + matched, "norms.csv")
         if os.path.exists(p):
             _, n = read(p)
-            ax.plot(n["trial"], n["rms_hand_error_mm"], "o-", ms=3, label=name.replace("_", " "))
+            ax.plot(n["trial"], n["rms_hand_error_mm"], styles[i % len(styles)], ms=3, lw=1,
+                    label=name.replace("_", " "))
+    # nominal as a wide grey band under the rest: the noise run lies on it
+    # (they differ by < 0.03 mm), so a thin line would hide it
+    ax.plot(base["trial"], base["rms_hand_error_mm"], "-", color="0.55", lw=7, alpha=0.5, zorder=0,
+            solid_capstyle="round", label="nominal (adjoint, β = 0.2; wide band)")
     ax.axhline(5, color="k", ls="--", lw=0.8)
     ax.set_yscale("log")
     ax.set_xlabel("trial")
     ax.set_ylabel("RMS hand error (mm)")
-    ax.set_title("Beyond the paper: noise, disturbance, fatigue, model error, norm-optimal ILC")
+    ax.set_title("Beyond the paper (matched model)\nnoise, disturbance, fatigue, model error, norm-optimal ILC",
+                 fontsize=10)
     ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "fig_beyond.png"), dpi=120)

@@ -30,6 +30,8 @@ $BIN configs/freeman_ilc.toml --out $OUT/zn_some_overshoot --fresh \
 /usr/bin/python3 studies/freeman_ilc/error_norms.py $OUT/zn_some_overshoot $OUT/zn_some_overshoot/error_norms.txt > /dev/null
 # the search for the paper's bandwidths (independent of the C++ design code)
 /usr/bin/python3 studies/freeman_ilc/zn_search.py $OUT/zn_search.txt > /dev/null
+# Fig. 7 data (linearisation.csv, written by every run): keep the nominal one
+find $OUT -name linearisation.csv ! -path "$OUT/linearisation.csv" -delete
 # keep the trials the figures use (1-5 and the last of the matched model)
 find $OUT -name 'trial_*.csv' ! -path "$OUT/model_r0.07/trial_0[1-5].csv" ! -path "$OUT/model_r0.07/trial_20.csv" \
   ! -path "$OUT/zn_some_overshoot/model_r0.07/trial_0[1-5].csv" ! -path "$OUT/zn_some_overshoot/model_r0.07/trial_20.csv" -delete

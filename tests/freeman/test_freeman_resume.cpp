@@ -1,0 +1,121 @@
+// The fesarm_freeman command survives SIGTERM, SIGINT and kill -9 after a
+// trial has been checkpointed: rerunning the same command resumes and ends
+// with the same files, bit for bit, as an uninterrupted run.
+#include <catch2/catch.hpp>
+
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <stdlib.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "engine/atomic_file.h"
+#include "studies/freeman_ilc/ilc_run.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Short trials (0.5 s wait + 1.5 s movement at 20 ms), one design model.
+const char* kStudy = R"(
+[reference]
+wait_s = 0.5
+move_s = 1.5
+[ilc]
+trials = 8
+sample_time_s = 0.02
+design_ratios = [0.07]
+[integrator]
+relative_tolerance = 1e-6
+absolute_tolerance = 1e-8
+)";
+
+std::string make_tmp() {
+  std::string t = (fs::temp_directory_path() / "fesarm_freeman_resume_XXXXXX").string();
+  REQUIRE(::mkdtemp(t.data()) != nullptr);
+  return t;
+}
+
+int run_to_end(const std::string& cfg, const std::string& out) {
+  const std::string cmd = std::string(FREEMAN_BINARY) + " " + cfg + " --out " + out + " > /dev/null 2>&1";
+  const int st = std::system(cmd.c_str());
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+int checkpointed_trials(const std::string& ck) {
+  if (!fs::exists(ck)) return 0;
+  try {
+    return fesarm::checkpoint_from_text(fesarm::read_file(ck), ck).next_trial;
+  } catch (const std::exception&) {
+    return 0;
+  }
+}
+
+// Start the command, wait until `trials` trials are checkpointed, send `sig`,
+// reap it; returns the wait status.
+int run_and_kill(const std::string& cfg, const std::string& out, int sig, int trials) {
+  std::fflush(nullptr);
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    ::freopen("/dev/null", "w", stdout);
+    ::freopen("/dev/null", "w", stderr);
+    ::execl(FREEMAN_BINARY, FREEMAN_BINARY, cfg.c_str(), "--out", out.c_str(), (char*)nullptr);
+    ::_exit(127);
+  }
+  const std::string ck = out + "/model_r0.07/checkpoint.txt";
+  for (int i = 0; i < 6000 && checkpointed_trials(ck) < trials; ++i) ::usleep(5000);
+  ::kill(pid, sig);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return status;
+}
+
+std::vector<std::string> result_files(const std::string& out) {
+  std::vector<std::string> names = {"summary.csv", "effective_config.toml", "design.csv", "linearisation.csv",
+                                    "model_r0.07/norms.csv", "model_r0.07/checkpoint.txt"};
+  for (int k = 1; k <= 8; ++k) {
+    char b[40];
+    std::snprintf(b, sizeof b, "model_r0.07/trial_%02d.csv", k);
+    names.push_back(b);
+  }
+  return names;
+}
+
+}  // namespace
+
+TEST_CASE("freeman CLI resumes after SIGTERM, SIGINT and kill -9 with bit-identical results",
+          "[freeman][resume][cli]") {
+  const std::string dir = make_tmp();
+  const std::string cfg = dir + "/study.toml";
+  std::ofstream(cfg) << kStudy;
+  REQUIRE(run_to_end(cfg, dir + "/straight") == 0);
+  int k = 0;
+  for (int sig : {SIGTERM, SIGINT, SIGKILL}) {
+    INFO("signal " << sig);
+    const std::string out = dir + "/killed" + std::to_string(k++);
+    const int st = run_and_kill(cfg, out, sig, 2);
+    if (sig == SIGKILL) {
+      CHECK(WIFSIGNALED(st));
+    } else {  // finishes the running trial, checkpoints, exits 130
+      REQUIRE(WIFEXITED(st));
+      CHECK(WEXITSTATUS(st) == 130);
+    }
+    const int done = checkpointed_trials(out + "/model_r0.07/checkpoint.txt");
+    CHECK(done >= 2);
+    CHECK(done < 8);                              // it was stopped before the end...
+    CHECK_FALSE(fs::exists(out + "/summary.csv"));  // ...and wrote no summary
+    REQUIRE(run_to_end(cfg, out) == 0);           // the same command resumes
+    for (const std::string& f : result_files(dir + "/straight")) {
+      INFO(f);
+      REQUIRE(fs::exists(out + "/" + f));
+      CHECK(fesarm::read_file(out + "/" + f) == fesarm::read_file(dir + "/straight/" + f));
+    }
+  }
+  fs::remove_all(dir);
+}
