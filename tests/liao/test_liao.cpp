@@ -356,6 +356,25 @@ TEST_CASE("liao_study_paper_targets_regression", "[liao]") {
   CHECK(r.spline_max_rel_error == Approx(0.0764).margin(0.005));
 }
 
+TEST_CASE("liao_q2_window_variant_holds_the_posture_near_the_baseline", "[liao]") {
+  // Variant run push_q2_window_2deg (docs/liao_stability.md): the proposed q2
+  // is bounded to the baseline's +-2 deg; the stable cost falls with q2, so
+  // the optimum sits on the upper edge, at the documented 1.56x the baseline.
+  const LiaoStudyResult r = run_documented_push("window", {"proposed.q2_window_deg=2.0"});
+  REQUIRE(r.baseline.ipopt.success);
+  REQUIRE(r.proposed.ipopt.success);
+  const double qb = r.baseline.q2_rad / kDegT, qp = r.proposed.q2_rad / kDegT;
+  CHECK(qp <= qb + 2.0 + 1e-6);
+  CHECK(qp >= qb - 2.0 - 1e-6);
+  CHECK(qp == Approx(qb + 2.0).margin(0.05));  // on the upper edge
+  CHECK(r.proposed.analysis.positive_count == 0);
+  CHECK(r.proposed.analysis.eigenvalues(0) <= -0.05 + 1e-6);
+  CHECK(r.proposed.force_residual_Nm < 1e-5);
+  CHECK(r.proposed.cost / r.baseline.cost == Approx(1.561).margin(0.03));
+  CHECK_THROWS_WITH(read_liao_study_config(Config::from_string("[proposed]\nq2_window_deg = -1.0\n", "t.toml")),
+                    Catch::Contains("proposed.q2_window_deg"));
+}
+
 TEST_CASE("liao_infeasible_task_reports_ipopt_status", "[liao]") {
   LiaoStudyConfig cfg;
   cfg.arm.osim_path = holzbaur2005_default_osim_path();
