@@ -1,8 +1,9 @@
 // Benchmark (Release): one 2-s PD reaching movement of the Jagodnik 2010
-// arm and one right-hand-side call, (a) through the engine (Simbody) and
-// (b) with a hand-written closed-form right-hand side (same muscles, same
-// controller, same CVODE settings) -- the limit to beat. Prints a Markdown
-// table for bench/RESULTS.md.
+// arm and one right-hand-side call, (a) through the engine with its default
+// pin-tree fast path (engine/pin_tree.h), (b) through the engine with
+// Simbody's realize() in every call, and (c) with a hand-written closed-form
+// right-hand side (same muscles, same controller, same CVODE settings) -- the
+// limit to beat. Prints a Markdown table for bench/RESULTS.md.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -129,28 +130,46 @@ int main() {
   MuscleRegistry registry;
   register_builtin_muscles(registry);
   auto model = build_model(make_jagodnik2010_arm({}, registry));
+  ModelSpec simbody_spec = make_jagodnik2010_arm({}, registry);
+  simbody_spec.allow_pin_tree_dynamics = false;  // Simbody's realize() in every RHS
+  auto simbody_model = build_model(std::move(simbody_spec));
+  if (!model->pin_tree() || simbody_model->pin_tree()) {
+    std::fprintf(stderr, "bench_planar: expected the pin-tree fast path on the default arm only\n");
+    return 1;
+  }
   const Eigen::Vector2d target(80 * M_PI / 180, 80 * M_PI / 180);
   PDController pd(example_gains(), target);
   ArmSystem engine(*model, pd);
+  ArmSystem engine_simbody(*simbody_model, pd);
   InitialCondition ic;
   ic.q_rad = Eigen::Vector2d(20 * M_PI / 180, 20 * M_PI / 180);
   const std::vector<double> y0 = initial_state(engine, ic, pd);
   ClosedFormArm closed(example_gains(), target);
 
   const double rhs_engine = time_rhs_us(engine, y0, 200000);
+  const double rhs_simbody = time_rhs_us(engine_simbody, y0, 100000);
   const double rhs_closed = time_rhs_us(closed, y0, 200000);
   const MovementResult mv_engine = time_movement(engine, y0, 21);
+  const MovementResult mv_simbody = time_movement(engine_simbody, y0, 21);
   const MovementResult mv_closed = time_movement(closed, y0, 21);
-  double diff = 0.0;
-  for (int i = 0; i < 2; ++i) diff = std::max(diff, std::fabs(mv_engine.final_y[i] - mv_closed.final_y[i]));
+  double diff = 0.0, diff_simbody = 0.0;
+  for (int i = 0; i < 2; ++i) {
+    diff = std::max(diff, std::fabs(mv_engine.final_y[i] - mv_closed.final_y[i]));
+    diff_simbody = std::max(diff_simbody, std::fabs(mv_simbody.final_y[i] - mv_closed.final_y[i]));
+  }
 
-  std::printf("| quantity | engine (Simbody) | closed form | ratio |\n|---|---|---|---|\n");
-  std::printf("| µs per RHS call | %.3f | %.3f | %.2f |\n", rhs_engine, rhs_closed, rhs_engine / rhs_closed);
-  std::printf("| RHS calls per movement | %ld | %ld | %.2f |\n", mv_engine.rhs_calls, mv_closed.rhs_calls,
-              double(mv_engine.rhs_calls) / mv_closed.rhs_calls);
-  std::printf("| CVODE steps per movement | %ld | %ld | |\n", mv_engine.steps, mv_closed.steps);
-  std::printf("| ms per 2-s movement | %.3f | %.3f | %.2f |\n", mv_engine.ms, mv_closed.ms,
-              mv_engine.ms / mv_closed.ms);
-  std::printf("\nfinal joint angles agree to %.2e rad (engine vs closed form)\n", diff);
-  return diff < 1e-5 ? 0 : 1;
+  std::printf("| quantity | engine, pin tree (default) | engine, Simbody realize() | closed form | "
+              "pin tree / closed | Simbody / closed |\n|---|---|---|---|---|---|\n");
+  std::printf("| µs per RHS call | %.3f | %.3f | %.3f | %.2f | %.2f |\n", rhs_engine, rhs_simbody, rhs_closed,
+              rhs_engine / rhs_closed, rhs_simbody / rhs_closed);
+  std::printf("| RHS calls per movement | %ld | %ld | %ld | %.2f | %.2f |\n", mv_engine.rhs_calls,
+              mv_simbody.rhs_calls, mv_closed.rhs_calls, double(mv_engine.rhs_calls) / mv_closed.rhs_calls,
+              double(mv_simbody.rhs_calls) / mv_closed.rhs_calls);
+  std::printf("| CVODE steps per movement | %ld | %ld | %ld | | |\n", mv_engine.steps, mv_simbody.steps,
+              mv_closed.steps);
+  std::printf("| ms per 2-s movement | %.3f | %.3f | %.3f | %.2f | %.2f |\n", mv_engine.ms, mv_simbody.ms,
+              mv_closed.ms, mv_engine.ms / mv_closed.ms, mv_simbody.ms / mv_closed.ms);
+  std::printf("\nfinal joint angles agree with the closed form to %.2e rad (pin tree), %.2e rad (Simbody)\n",
+              diff, diff_simbody);
+  return diff < 1e-5 && diff_simbody < 1e-5 ? 0 : 1;
 }

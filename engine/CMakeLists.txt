@@ -2,6 +2,7 @@ add_library(fesarm_engine STATIC
   integrator.cpp
   sundials_integrators.cpp
   model.cpp
+  pin_tree.cpp
   forward_dynamics.cpp
   arm_system.cpp
   pd_controller.cpp

@@ -23,6 +23,7 @@ struct Data {
   S::Vector mobility_forces;        // scratch handed to Simbody
   S::Vector udot_scratch;
   S::Vector_<S::SpatialVec> body_forces, body_accelerations;  // scratch
+  PinTreeData pin_tree;             // scratch of the pin-tree fast path
 };
 
 Data make_data(const Model& model);

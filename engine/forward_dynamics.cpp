@@ -62,6 +62,13 @@ void compute_generalized_forces(const Model& model, Data& data) {
 }
 
 void compute_accelerations(const Model& model, Data& data) {
+  if (const PinTree* tree = model.pin_tree()) {
+    // Pin tree without constraints (pin_tree.h): same equations, no realize().
+    pin_tree_accelerations(*tree, data.pin_tree, data.q.data(), data.u.data(), data.tau_Nm.data(),
+                           data.udot.data());
+    data.qdot = data.u;  // pins: qdot = u
+    return;
+  }
   S::State& s = data.state;
   s.setTime(data.time_s);
   S::Vector& q = s.updQ();

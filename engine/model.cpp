@@ -21,6 +21,8 @@ std::shared_ptr<const Model> build_model(ModelSpec spec) {
   m->system_->realizeModel(m->default_state_);
   m->nq_ = m->default_state_.getNQ();
   m->nu_ = m->default_state_.getNU();
+  if (spec.allow_pin_tree_dynamics)
+    m->pin_tree_ = extract_pin_tree(*m->system_, m->matter_, m->default_state_);
   if (static_cast<int>(spec.coordinate_names.size()) != m->nu_)
     throw std::invalid_argument("model '" + spec.name + "': coordinate names do not match the mobilities");
   if (!spec.friction.empty() && static_cast<int>(spec.friction.size()) != m->nu_)

@@ -12,6 +12,7 @@
 #include <Simbody.h>
 
 #include "engine/muscle_path.h"
+#include "engine/pin_tree.h"
 #include "muscles/muscle_model.h"
 
 namespace fesarm {
@@ -41,6 +42,9 @@ struct ModelSpec {
   std::vector<JointFriction> friction;          // empty, or one per generalized speed
   // Every effective parameter of the arm (for the machine-readable record).
   std::map<std::string, double> parameters;
+  // Let compute_accelerations() use the pin-tree fast path (pin_tree.h) when
+  // the arm qualifies; false = always Simbody (for tests and benchmarks).
+  bool allow_pin_tree_dynamics = true;
 };
 
 class Model {
@@ -64,6 +68,9 @@ class Model {
   const std::vector<std::string>& coordinate_names() const { return coordinate_names_; }
   const std::vector<JointFriction>& friction() const { return friction_; }
   const std::map<std::string, double>& parameters() const { return parameters_; }
+  // The arm as a plain pin tree, or nullptr if it does not qualify (or the
+  // spec disallowed it); then Simbody computes the accelerations.
+  const PinTree* pin_tree() const { return pin_tree_ ? &*pin_tree_ : nullptr; }
 
  private:
   friend std::shared_ptr<const Model> build_model(ModelSpec spec);
@@ -81,6 +88,7 @@ class Model {
   std::vector<std::string> coordinate_names_;
   std::vector<JointFriction> friction_;
   std::map<std::string, double> parameters_;
+  std::optional<PinTree> pin_tree_;
 };
 
 // Throws std::invalid_argument if the spec is inconsistent.

@@ -17,14 +17,19 @@ using namespace fesarm;
 
 namespace {
 
-std::shared_ptr<const Model> bare_arm(double mass_scale = 1.0, double friction_Nm = 0.0) {
+// pin_tree = false forces Simbody's own forward dynamics instead of the
+// engine's pin-tree fast path (engine/pin_tree.h); both are checked here.
+std::shared_ptr<const Model> bare_arm(double mass_scale = 1.0, double friction_Nm = 0.0,
+                                      bool pin_tree = true) {
   MuscleRegistry reg;
   register_builtin_muscles(reg);
   Jagodnik2010ArmOptions o;
   o.include_muscles = false;
   o.mass_scale = mass_scale;
   o.friction_Nm = friction_Nm;
-  return build_model(make_jagodnik2010_arm(o, reg));
+  ModelSpec spec = make_jagodnik2010_arm(o, reg);
+  spec.allow_pin_tree_dynamics = pin_tree;
+  return build_model(std::move(spec));
 }
 
 // Closed-form two-link planar arm (horizontal, no gravity), written out here
@@ -80,8 +85,11 @@ class AngleLog final : public SampleObserver {
 }  // namespace
 
 TEST_CASE("Simbody mass matrix and accelerations equal the closed-form equations", "[arm]") {
+  for (bool pin_tree : {true, false})
   for (double scale : {1.0, 2.0}) {
-    auto model = bare_arm(scale);
+    INFO("pin-tree fast path " << pin_tree << ", mass scale " << scale);
+    auto model = bare_arm(scale, 0.0, pin_tree);
+    REQUIRE((model->pin_tree() != nullptr) == pin_tree);
     const ClosedForm cf(scale);
     Data d = make_data(*model);
     std::mt19937_64 rng(42);
@@ -92,6 +100,9 @@ TEST_CASE("Simbody mass matrix and accelerations equal the closed-form equations
       d.tau_Nm << torque(rng), torque(rng);
       compute_accelerations(*model, d);
       S::Matrix M;
+      d.state.updQ()[0] = d.q[0];
+      d.state.updQ()[1] = d.q[1];
+      model->system().realize(d.state, S::Stage::Position);
       model->matter().calcM(d.state, M);
       const Eigen::Matrix2d Mc = cf.M(d.q[1]);
       for (int i = 0; i < 2; ++i)

@@ -1,0 +1,184 @@
+#include "engine/pin_tree.h"
+
+#include <cmath>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>  // cross()
+
+namespace fesarm {
+namespace {
+
+Eigen::Matrix3d to_eigen(const S::Rotation& R) {
+  Eigen::Matrix3d m;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) m(i, j) = R[i][j];
+  return m;
+}
+
+Eigen::Vector3d to_eigen(const S::Vec3& v) { return {v[0], v[1], v[2]}; }
+
+Eigen::Matrix3d rotation_z(double angle_rad) {
+  const double c = std::cos(angle_rad), s = std::sin(angle_rad);
+  Eigen::Matrix3d R;
+  R << c, -s, 0, s, c, 0, 0, 0, 1;
+  return R;
+}
+
+// udot from Simbody for the same inputs (the reference for the check).
+void simbody_accelerations(const S::MultibodySystem& system, const S::SimbodyMatterSubsystem& matter,
+                           S::State& s, const S::Vector& tau, S::Vector& udot) {
+  system.realize(s, S::Stage::Dynamics);
+  S::Vector f = system.getMobilityForces(s, S::Stage::Dynamics) + tau;
+  S::Vector_<S::SpatialVec> A_GB;
+  matter.calcAccelerationIgnoringConstraints(s, f, system.getRigidBodyForces(s, S::Stage::Dynamics),
+                                             udot, A_GB);
+}
+
+}  // namespace
+
+std::optional<PinTree> extract_pin_tree(const S::MultibodySystem& system,
+                                        const S::SimbodyMatterSubsystem& matter,
+                                        const S::State& model_state) {
+  const int nb = matter.getNumBodies() - 1;  // without ground
+  if (nb < 1 || nb > PinTree::kMaxBodies || matter.getNumConstraints() != 0) return std::nullopt;
+  if (model_state.getNQ() != nb || model_state.getNU() != nb) return std::nullopt;
+  PinTree tree;
+  tree.bodies.resize(static_cast<std::size_t>(nb));
+  for (int b = 0; b < nb; ++b) {
+    const S::MobilizedBody& mb = matter.getMobilizedBody(S::MobilizedBodyIndex(b + 1));
+    if (!S::MobilizedBody::Pin::isInstanceOf(mb)) return std::nullopt;
+    PinTree::Body& body = tree.bodies[static_cast<std::size_t>(b)];
+    body.parent = static_cast<int>(mb.getParentMobilizedBody().getMobilizedBodyIndex()) - 1;
+    if (body.parent >= b) return std::nullopt;  // Simbody orders parents first
+    const S::Transform& X_PF = mb.getDefaultInboardFrame();
+    const S::Transform X_MB = ~mb.getDefaultOutboardFrame();
+    body.R_PF = to_eigen(X_PF.R());
+    body.p_PFo_m = to_eigen(X_PF.p());
+    body.R_MB = to_eigen(X_MB.R());
+    body.p_MBo_m = to_eigen(X_MB.p());
+    const S::MassProperties& mp = mb.getDefaultMassProperties();
+    body.mass_kg = mp.getMass();
+    body.p_BBcm_m = to_eigen(mp.getMassCenter());
+    const S::Inertia I = mp.calcCentralInertia();
+    const S::Vec3 d = I.getMoments(), o = I.getProducts();  // (xx, yy, zz), (xy, xz, yz)
+    body.I_Bcm_B_kgm2 << d[0], o[0], o[1], o[0], d[1], o[2], o[1], o[2], d[2];
+    body.q_index = mb.getFirstQIndex(model_state);
+    body.u_index = mb.getFirstUIndex(model_state);
+  }
+
+  // Gravity: Simbody applies uniform gravity as m*g at each centre of mass;
+  // read g off the heaviest body at the default state. Anything else the
+  // force subsystem does is caught by the check below.
+  S::State s = model_state;
+  system.realize(s, S::Stage::Dynamics);
+  int heaviest = 0;
+  for (int b = 1; b < nb; ++b)
+    if (tree.bodies[static_cast<std::size_t>(b)].mass_kg > tree.bodies[static_cast<std::size_t>(heaviest)].mass_kg)
+      heaviest = b;
+  const double m = tree.bodies[static_cast<std::size_t>(heaviest)].mass_kg;
+  if (!(m > 0.0)) return std::nullopt;
+  const S::SpatialVec& F = system.getRigidBodyForces(s, S::Stage::Dynamics)[heaviest + 1];
+  tree.gravity_G_mps2 = to_eigen(F[1]) / m;
+
+  // The check: random states and generalized forces, fixed seed.
+  PinTreeData data;
+  S::Vector tau(nb), udot_simbody(nb);
+  double q[PinTree::kMaxBodies], u[PinTree::kMaxBodies], t[PinTree::kMaxBodies],
+      udot[PinTree::kMaxBodies];
+  unsigned long long seed = 0x9e3779b97f4a7c15ull;
+  auto uniform = [&seed](double lo, double hi) {  // splitmix64
+    seed += 0x9e3779b97f4a7c15ull;
+    unsigned long long z = seed;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    z ^= z >> 31;
+    return lo + (hi - lo) * static_cast<double>(z >> 11) * 0x1.0p-53;
+  };
+  for (int trial = 0; trial < 5; ++trial) {
+    for (int i = 0; i < nb; ++i) {
+      q[i] = uniform(-3.0, 3.0);
+      u[i] = uniform(-5.0, 5.0);
+      t[i] = uniform(-10.0, 10.0);
+      s.updQ()[i] = q[i];
+      s.updU()[i] = u[i];
+      tau[i] = t[i];
+    }
+    simbody_accelerations(system, matter, s, tau, udot_simbody);
+    pin_tree_accelerations(tree, data, q, u, t, udot);
+    double scale = 1.0;
+    for (int i = 0; i < nb; ++i) scale = std::max(scale, std::abs(udot_simbody[i]));
+    for (int i = 0; i < nb; ++i)
+      if (!(std::abs(udot[i] - udot_simbody[i]) <= 1e-9 * scale)) return std::nullopt;
+  }
+  return tree;
+}
+
+void pin_tree_accelerations(const PinTree& tree, PinTreeData& data, const double* q,
+                            const double* u, const double* tau, double* udot) {
+  const int nb = static_cast<int>(tree.bodies.size());
+  // Outward pass: poses, velocities and the accelerations with udot = 0.
+  for (int b = 0; b < nb; ++b) {
+    const PinTree::Body& body = tree.bodies[static_cast<std::size_t>(b)];
+    PinTreeData::BodyKinematics& k = data.body[b];
+    Eigen::Matrix3d R_GP = Eigen::Matrix3d::Identity();
+    Eigen::Vector3d p_GPo = Eigen::Vector3d::Zero(), w_GP = Eigen::Vector3d::Zero(),
+                    alpha0_GP = Eigen::Vector3d::Zero();
+    Eigen::Vector3d v_Jo = Eigen::Vector3d::Zero(), a0_Jo = Eigen::Vector3d::Zero();
+    const double qb = q[body.q_index], ub = u[body.u_index];
+    if (body.parent >= 0) {
+      const PinTreeData::BodyKinematics& p = data.body[body.parent];
+      R_GP = p.R_GB;
+      p_GPo = p.p_GBcm_m - p.R_GB * tree.bodies[static_cast<std::size_t>(body.parent)].p_BBcm_m;
+      w_GP = p.w_GB;
+      alpha0_GP = p.alpha0_GB;
+    }
+    const Eigen::Matrix3d R_GF = R_GP * body.R_PF;
+    k.p_GJo_m = p_GPo + R_GP * body.p_PFo_m;
+    k.axis_G = R_GF.col(2);
+    if (body.parent >= 0) {
+      // The joint origin J is fixed on the parent: rigid-body transport
+      // from the parent's centre of mass.
+      const PinTreeData::BodyKinematics& p = data.body[body.parent];
+      const Eigen::Vector3d r = k.p_GJo_m - p.p_GBcm_m;
+      v_Jo = p.v_GBcm + w_GP.cross(r);
+      a0_Jo = p.a0_GBcm + alpha0_GP.cross(r) + w_GP.cross(w_GP.cross(r));
+    }
+    const Eigen::Matrix3d R_GM = R_GF * rotation_z(qb);
+    k.R_GB = R_GM * body.R_MB;
+    const Eigen::Vector3d p_GBo = k.p_GJo_m + R_GM * body.p_MBo_m;
+    k.p_GBcm_m = p_GBo + k.R_GB * body.p_BBcm_m;
+    k.I_Bcm_G = k.R_GB * body.I_Bcm_B_kgm2 * k.R_GB.transpose();
+    k.w_GB = w_GP + k.axis_G * ub;
+    k.alpha0_GB = alpha0_GP + w_GP.cross(k.axis_G * ub);
+    const Eigen::Vector3d r = k.p_GBcm_m - k.p_GJo_m;
+    k.v_GBcm = v_Jo + k.w_GB.cross(r);
+    k.a0_GBcm = a0_Jo + k.alpha0_GB.cross(r) + k.w_GB.cross(k.w_GB.cross(r));
+  }
+  // M = sum_b m Jv^T Jv + Jw^T I Jw,  h = sum_b Jv^T m (a0 - g) + Jw^T (I alpha0 + w x I w).
+  data.M.setZero(nb, nb);
+  data.h.setZero(nb);
+  data.Jv.resize(3, nb);
+  data.Jw.resize(3, nb);
+  for (int b = 0; b < nb; ++b) {
+    const PinTree::Body& body = tree.bodies[static_cast<std::size_t>(b)];
+    const PinTreeData::BodyKinematics& k = data.body[b];
+    data.Jv.setZero();
+    data.Jw.setZero();
+    for (int j = b; j >= 0; j = tree.bodies[static_cast<std::size_t>(j)].parent) {
+      const int c = tree.bodies[static_cast<std::size_t>(j)].u_index;
+      data.Jw.col(c) = data.body[j].axis_G;
+      data.Jv.col(c) = data.body[j].axis_G.cross(k.p_GBcm_m - data.body[j].p_GJo_m);
+    }
+    const Eigen::Vector3d Iw = k.I_Bcm_G * k.w_GB;
+    data.M.noalias() += body.mass_kg * data.Jv.transpose() * data.Jv;
+    data.M.noalias() += data.Jw.transpose() * k.I_Bcm_G * data.Jw;
+    data.h.noalias() += data.Jv.transpose() * (body.mass_kg * (k.a0_GBcm - tree.gravity_G_mps2));
+    data.h.noalias() += data.Jw.transpose() * (k.I_Bcm_G * k.alpha0_GB + k.w_GB.cross(Iw));
+  }
+  for (int i = 0; i < nb; ++i) data.h[i] = tau[i] - data.h[i];
+  const Eigen::LLT<PinTreeData::Mat> llt(data.M);
+  const PinTreeData::Vec x = llt.solve(data.h);
+  for (int i = 0; i < nb; ++i) udot[i] = x[i];
+}
+
+}  // namespace fesarm
