@@ -58,7 +58,7 @@ FreemanStudy read_freeman_study(const Config& c) {
   s.robot.K_M1_Nms2_per_rad = c.number("robot.K_M1_Nms2_per_rad", d.robot.K_M1_Nms2_per_rad, 0.0, 10.0);
   s.robot.K_B2_Nms_per_rad = c.number("robot.K_B2_Nms_per_rad", d.robot.K_B2_Nms_per_rad, 0.0, 1e3, true);
   s.robot.K_M2_Nms2_per_rad = c.number("robot.K_M2_Nms2_per_rad", d.robot.K_M2_Nms2_per_rad, 0.0, 10.0);
-  s.robot.shoulder_target = c.string("robot.shoulder_target", d.robot.shoulder_target, {"psi", "intersection"});
+  s.robot.shoulder_target = c.string("robot.shoulder_target", d.robot.shoulder_target, {"psi", "intersection", "intersection_end", "intersection_line", "intersection_prev"});
   // [design]
   s.b3_design_kgm2 = c.number("design.b3_kgm2", d.b3_design_kgm2, 0.0, 10.0, true);
   s.design.omega_n_radps = c.number("design.omega_n_radps", s.triceps_model.omega_n_radps, 0.0, 100.0, true);

@@ -46,10 +46,13 @@ TrialResult run_trial(const FreemanContext& ctx, const Eigen::VectorXd& v, int t
     const double phase = uniform(rng), A = pb.disturbance_Nm, f = pb.disturbance_frequency_Hz;
     opt.disturbance_Nm = [A, f, phase](double t) { return A * std::sin(2.0 * M_PI * f * t + phase); };
   }
-  FreemanPlant plant(ctx.arm, *ctx.triceps, opt, fes, ctx.robot);
+  ImpedanceAssistance robot = ctx.robot;  // per trial: "intersection_prev" keeps a state
+  const bool follow = s.robot.shoulder_target == "intersection_prev";
+  FreemanPlant plant(ctx.arm, *ctx.triceps, opt, fes, robot);
   std::vector<double> y(6, 0.0);
   y[0] = ref.q(0, 0);
   y[1] = ref.q(0, 1);
+  if (follow) robot.follow(Eigen::Vector2d(y[0], y[1]));
   auto integ = make_integrator(s.integrator, plant);
   integ->initialize(0.0, y.data());
   TrialResult r;
@@ -61,6 +64,7 @@ TrialResult run_trial(const FreemanContext& ctx, const Eigen::VectorXd& v, int t
   for (int k = 0; k <= N; ++k) {
     const double t = ref.t_s[static_cast<std::size_t>(k)];
     if (k > 0) integ->advance(t, y.data());
+    if (k > 0 && follow) robot.follow(Eigen::Vector2d(y[0], y[1]));
     const PlantOutputs o = plant.outputs(t, y.data());
     r.t_s[k] = t;
     r.thu[k] = y[0];

@@ -27,6 +27,10 @@ struct AssistanceGains {
   // Shoulder target: "psi" ϑ̂u = Ψ(ϑf) (the relation eq. (18) assumes), or
   // "intersection" ϑ̂u = Ψ(ϑ̂f) with x̂ = Ω(x, Ψ) (eq. 14-17). The latter is
   // unstable near the ends of a half ellipse (docs/freeman_ilc.md).
+  // "intersection_end": the same, but where the forearm line misses the
+  // curve x̂ is clamped to the curve end the line passes closer to (instead
+  // of the curve point nearest the hand). "intersection_prev": the crossing
+  // that continues the previous sample's, held where there is none.
   std::string shoulder_target = "psi";
 };
 
@@ -37,19 +41,27 @@ class ImpedanceAssistance final : public Controller {
 
   // q̂ = k^{-1}(x̂): x̂ is where the line along the forearm through the hand
   // meets the reference curve (eq. 14-17, Fig. 3; the crossing nearest to
-  // the hand, within 5 cm); else the nearest curve point. The
+  // the hand, within 5 cm); else the nearest curve point ("intersection") or
+  // the curve end nearer the line ("intersection_end"). The
   // curve is searched along its arc, not through Ψ(ϑf), because Ψ' is
   // unbounded at the ends of a half ellipse.
   Eigen::Vector2d q_hat(const Eigen::Vector2d& q) const;
+  // "intersection_prev": remember the crossing chosen for q (called once per
+  // sample by the trial, a discrete-time controller state); q_hat then takes
+  // the crossing nearest along the arc to it, and holds it if there is none.
+  void follow(const Eigen::Vector2d& q);
   // Horizontal force applied to the hand (N), eq. (11) without the inertia terms.
   Eigen::Vector2d hand_force_N(const Eigen::Vector2d& q, const Eigen::Vector2d& qdot) const;
   Eigen::Matrix2d virtual_inertia() const;  // K_Mq = diag(K_M1, K_M2), eq. (12)
   const AssistanceGains& gains() const { return g_; }
 
  private:
+  Eigen::Vector2d q_hat(const Eigen::Vector2d& q, double* arc_out) const;  // arc_out: curve index (fractional)
+  Eigen::Vector2d curve_q(double arc) const;
   FreemanArmParameters arm_;
   const Reference& ref_;
   AssistanceGains g_;
+  double arc_hint_ = -1.0;  // < 0: none yet
 };
 
 }  // namespace fesarm

@@ -18,6 +18,11 @@ $BIN configs/freeman_ilc.toml --out $OUT/beyond/stiff_robot --fresh --set "$M" \
   --set robot.K_K1_Nm_per_rad=2000 --set robot.K_B1_Nms_per_rad=100
 $BIN configs/freeman_ilc.toml --out $OUT/beyond/intersection_target --fresh --set "$M" \
   --set robot.shoulder_target=intersection --set ilc.trials=5
+# the same, following the previous sample's crossing (held where the line misses the curve)
+$BIN configs/freeman_ilc.toml --out $OUT/beyond/intersection_prev --fresh --set "$M" \
+  --set robot.shoulder_target=intersection_prev --set ilc.trials=5
+# (robot.shoulder_target=intersection_end, clamping to a curve end, stops in
+# trial 1 with an integrator failure; intersection_line: docs/freeman_ilc.md)
 # the Z-N "some overshoot" row (0.33 Ku, Tu/3) instead of the PD row, all
 # five design models: with G as printed and the -3 dB bandwidth, the named
 # Z-N rule closest to the paper's bandwidths (zn_search.txt)
