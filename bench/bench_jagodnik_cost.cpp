@@ -2,8 +2,9 @@
 // f(G) = f_error + W f_effort over the 12 training tasks (what every SA or
 // CMA-ES step costs), on 1 and 2 threads, and how much of a movement is the
 // per-trial model build. Gains: 2-parameter structure, the study's initial
-// point (Kp 1, Kd 0.2) and the CMA-ES optimum (Kp 0.956, Kd 0.136, committed
-// in studies/results/jagodnik2010/cmaes/gains.csv). Prints Markdown for
+// point (Kp 1, Kd 0.2) and the first CMA-ES optimum (Kp 0.956134, Kd 0.136090,
+// studies/results/jagodnik2010/cmaes_simbody_engine/gains.csv; kept fixed so
+// that figures stay comparable across engine versions). Prints Markdown for
 // bench/RESULTS.md.
 //   build/bench/bench_jagodnik_cost [repetitions=5]
 #include <algorithm>
