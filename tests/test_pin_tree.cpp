@@ -7,6 +7,7 @@
 #include <random>
 
 #include "engine/forward_dynamics.h"
+#include "engine/simulate.h"
 
 using namespace fesarm;
 
@@ -100,4 +101,62 @@ TEST_CASE("pin tree: models it does not describe keep Simbody's dynamics", "[arm
   compute_accelerations(*with_spring, a);
   compute_accelerations(*without, b);
   CHECK(std::abs(a.udot[1] - b.udot[1]) > 1e-3);
+}
+
+namespace {
+
+class NoControl final : public Controller {
+ public:
+  void compute(const ControllerInput&, ControllerOutput& out) const override {
+    out.excitation.setZero();
+    out.tau_Nm.setZero();
+  }
+};
+
+// Kinetic + gravitational potential energy from Simbody's own calculators.
+class EnergyLog final : public SampleObserver {
+ public:
+  explicit EnergyLog(const Model& m) : model_(m), s_(m.default_state()) {}
+  void on_sample(double, const ArmSystem& sys, const double*) override {
+    for (int i = 0; i < model_.nq(); ++i) s_.updQ()[i] = sys.data().q[i];
+    for (int i = 0; i < model_.nu(); ++i) s_.updU()[i] = sys.data().u[i];
+    model_.system().realize(s_, S::Stage::Dynamics);
+    energy_J.push_back(model_.system().calcEnergy(s_));
+  }
+  std::vector<double> energy_J;
+
+ private:
+  const Model& model_;
+  S::State s_;
+};
+
+}  // namespace
+
+TEST_CASE("pin tree: passive 3-D motion under gravity conserves energy to integrator tolerance",
+          "[arm][pin_tree][integrator]") {
+  // Integrates the fast path's accelerations; the energy is Simbody's, so a
+  // wrong mass matrix, velocity-product or gravity term shows up as drift.
+  auto model = branching_tree(true);
+  REQUIRE(model->pin_tree() != nullptr);
+  NoControl none;
+  InitialCondition ic;
+  ic.q_rad = Eigen::Vector4d(0.3, -0.8, 1.2, 0.4);
+  ic.u_radps = Eigen::Vector4d(2.0, -3.0, 1.5, 4.0);
+  double drift_loose = 0.0;
+  for (double rtol : {1e-6, 1e-10}) {
+    SimulationSettings s;
+    s.duration_s = 2.0;
+    s.output_interval_s = 0.01;
+    s.integrator.relative_tolerance = rtol;
+    s.integrator.absolute_tolerance = rtol * 1e-2;
+    EnergyLog log(*model);
+    simulate(*model, none, ic, s, &log);
+    double scale = 0.0, worst = 0.0;
+    for (double e : log.energy_J) scale = std::max(scale, std::abs(e));
+    for (double e : log.energy_J) worst = std::max(worst, std::abs(e - log.energy_J.front()) / scale);
+    INFO("rtol " << rtol << ": worst energy drift " << worst << " of " << scale << " J");
+    CHECK(worst < 1e3 * rtol);
+    if (rtol == 1e-6) drift_loose = worst;
+    else CHECK(worst < drift_loose);  // tightening the tolerance shrinks the drift
+  }
 }
