@@ -26,7 +26,8 @@ GainStructure gain_structure_from_string(const std::string& n) {
   if (n == "16") return GainStructure::mono16;
   if (n == "2") return GainStructure::shared2;
   if (n == "p1") return GainStructure::p_only1;
-  throw std::invalid_argument("unknown controller structure '" + n + "' (known: 24, 16, 2, p1)");
+  if (n == "pid") return GainStructure::pid3;
+  throw std::invalid_argument("unknown controller structure '" + n + "' (known: 24, 16, 2, p1, pid)");
 }
 
 std::string to_string(GainStructure s) {
@@ -35,6 +36,7 @@ std::string to_string(GainStructure s) {
     case GainStructure::mono16: return "16";
     case GainStructure::shared2: return "2";
     case GainStructure::p_only1: return "p1";
+    case GainStructure::pid3: return "pid";
   }
   return "?";
 }
@@ -45,6 +47,7 @@ int parameter_count(GainStructure s) {
     case GainStructure::mono16: return 16;
     case GainStructure::shared2: return 2;
     case GainStructure::p_only1: return 1;
+    case GainStructure::pid3: return 3;
   }
   return 0;
 }
@@ -54,13 +57,14 @@ Eigen::MatrixXd gain_matrix(GainStructure s, const Eigen::VectorXd& p) {
     throw std::invalid_argument("controller structure " + to_string(s) + " needs " +
                                 std::to_string(parameter_count(s)) + " parameters, got " +
                                 std::to_string(p.size()));
-  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(6, 4);
-  if (s == GainStructure::shared2 || s == GainStructure::p_only1) {
-    const double kp = p[0], kd = s == GainStructure::shared2 ? p[1] : 0.0;
+  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(6, s == GainStructure::pid3 ? 6 : 4);
+  if (s == GainStructure::shared2 || s == GainStructure::p_only1 || s == GainStructure::pid3) {
+    const double kp = p[0], kd = s == GainStructure::p_only1 ? 0.0 : p[1];
     for (int m = 0; m < 6; ++m)
       for (int j = 0; j < 2; ++j) {
         G(m, j) = -sign(moment_arm(m, j)) * kp;
         G(m, 2 + j) = -sign(moment_arm(m, j)) * kd;
+        if (s == GainStructure::pid3) G(m, 4 + j) = -sign(moment_arm(m, j)) * p[2];
       }
     return G;
   }
@@ -73,18 +77,20 @@ Eigen::MatrixXd gain_matrix(GainStructure s, const Eigen::VectorXd& p) {
 
 Eigen::VectorXd parameters_from_gains(GainStructure s, const Eigen::MatrixXd& G) {
   Eigen::VectorXd p(parameter_count(s));
-  if (s == GainStructure::shared2 || s == GainStructure::p_only1) {
-    double kp = 0, kd = 0;
+  if (s == GainStructure::shared2 || s == GainStructure::p_only1 || s == GainStructure::pid3) {
+    double kp = 0, kd = 0, ki = 0;
     int n = 0;
     for (int m = 0; m < 6; ++m)
       for (int j = 0; j < 2; ++j)
         if (moment_arm(m, j) != 0.0) {
           kp += -sign(moment_arm(m, j)) * G(m, j);
           kd += -sign(moment_arm(m, j)) * G(m, 2 + j);
+          if (G.cols() == 6) ki += -sign(moment_arm(m, j)) * G(m, 4 + j);
           ++n;
         }
     p[0] = kp / n;
-    if (s == GainStructure::shared2) p[1] = kd / n;
+    if (s != GainStructure::p_only1) p[1] = kd / n;
+    if (s == GainStructure::pid3) p[2] = ki / n;
     return p;
   }
   int k = 0;
@@ -97,6 +103,7 @@ Eigen::VectorXd parameters_from_gains(GainStructure s, const Eigen::MatrixXd& G)
 std::vector<std::string> parameter_names(GainStructure s) {
   if (s == GainStructure::shared2) return {"Kp", "Kd"};
   if (s == GainStructure::p_only1) return {"Kp"};
+  if (s == GainStructure::pid3) return {"Kp", "Kd", "Ki"};
   std::vector<std::string> names;
   for (int m = 0; m < 6; ++m)
     for (int c = 0; c < 4; ++c)

@@ -4,6 +4,7 @@
 usage: plot_figures.py OUT_DIR
   fig4.png          angles, muscle forces, activations of the (20,20)->(80,80) task (Fig. 4)
   p_only_vs_pd.png  P-only vs PD controller on the same task (Discussion)
+  pid_vs_pd.png     PID vs 2-parameter PD on the same task: angles, summed excitation (Discussion)
   low_weight.png    the too-low-W controller: oscillating activity (sec. 2.2)
 """
 import csv
@@ -73,6 +74,29 @@ def main(out):
         fig.tight_layout()
         fig.savefig(os.path.join(out, "p_only_vs_pd.png"), dpi=120)
         made.append("p_only_vs_pd.png")
+    pid, pd2 = os.path.join(out, "pid_timeseries.csv"), os.path.join(out, "pd2_timeseries.csv")
+    if os.path.exists(pid) and os.path.exists(pd2):
+        runs = [(load(pd2), "-", "PD"), (load(pid), "--", "PID, optimised")]
+        demo = os.path.join(out, "pid_demo_timeseries.csv")
+        if os.path.exists(demo):
+            runs.append((load(demo), ":", "PD + fixed Ki"))
+        fig, ax = plt.subplots(2, 1, figsize=(6, 5.5), sharex=True)
+        for data, style, name in runs:
+            ax[0].plot(data["time"], deg(data["shoulder_angle"]), "C0" + style, label="shoulder, " + name)
+            ax[0].plot(data["time"], deg(data["elbow_angle"]), "C1" + style, label="elbow, " + name)
+        ax[0].axhline(80, color="grey", lw=0.5, ls="--")
+        ax[0].set_ylabel("joint angle (deg)")
+        ax[0].legend(fontsize=7, ncol=2)
+        for data, style, name in runs:
+            total = [sum(v) for v in zip(*(data[m + "_excitation"] for m in MUSCLES))]
+            ax[1].plot(data["time"], total, "k" + style, label=name)
+        ax[1].set_ylabel("summed excitation, 6 muscles")
+        ax[1].set_xlabel("time (s)")
+        ax[1].legend(fontsize=8)
+        ax[0].set_title("PID vs 2-parameter PD, (20°, 20°) → (80°, 80°) (Discussion)")
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, "pid_vs_pd.png"), dpi=120)
+        made.append("pid_vs_pd.png")
     lw = os.path.join(out, "low_weight_timeseries.csv")
     if os.path.exists(lw):
         d = load(lw)

@@ -68,6 +68,8 @@ Jagodnik2010StudyConfig read_jagodnik2010_study_config(const Config& c, const Mu
   s.mass_test_scale = c.number("evaluation.mass_scale", 2.0, 0.0, 100.0, true);
   s.tests = c.strings("evaluation.tests", s.tests, {"generality", "robustness", "friction", "doubled_mass"});
   s.p_only_comparison = c.boolean("figures.p_only_comparison", true);
+  s.pid_comparison = c.boolean("figures.pid_comparison", true);
+  s.pid_demo_ki = c.number("figures.pid_demo_ki", 2.0, 0.0, 100.0);
   s.low_weight_per_N = c.number("figures.low_weight_per_N", 0.005, 0.0, 100.0);
   s.extra_run_evaluations = c.integer("figures.extra_run_evaluations", 120, 1, 1000000);
   s.make_figures = c.boolean("figures.plot", true);
@@ -187,6 +189,41 @@ class Study {
     for (auto& arm : arms)
       for (double& s : arm.strength_scale) s = uniform01(rng);
     return arms;
+  }
+
+  // The Discussion's PID remark ("could leave muscles activated when the
+  // reaching target has been achieved"): on the 12 training tasks, the
+  // summed excitation of the six muscles at t = T (mean over tasks) and the
+  // steady-state error (mean over successful tasks).
+  struct AtTarget {
+    double excitation_sum = 0.0;
+    double ss_error_deg = 0.0;
+    int failed = 0;
+  };
+  AtTarget at_target(const Eigen::MatrixXd& G) const {
+    class LastExcitation final : public SampleObserver {
+     public:
+      void on_sample(double, const ArmSystem& system, const double*) override {
+        sum = system.data().excitation.sum();
+      }
+      double sum = 0.0;
+    };
+    AtTarget r;
+    const auto tasks = training_tasks();
+    int successful = 0;
+    for (const ReachingTask& task : tasks) {
+      LastExcitation last;
+      const TrialOutcome t = run_trial(reg_, cfg_.arm, G, task, cfg_.trial, &last);
+      r.excitation_sum += last.sum / static_cast<double>(tasks.size());
+      if (t.metrics.failed) {
+        ++r.failed;
+      } else {
+        r.ss_error_deg += t.metrics.steady_state_error_deg();
+        ++successful;
+      }
+    }
+    r.ss_error_deg = successful ? r.ss_error_deg / successful : std::nan("");
+    return r;
   }
 
   void record_movement(const Eigen::MatrixXd& G, const std::string& file) const {
@@ -432,6 +469,49 @@ int run_jagodnik2010_study(const std::string& config_path, const std::string& ou
     extras += "- P-only controller (Discussion), Kp = " + num(p.parameters[0], 4) + ": 12-task cost " + num(pc.cost, 3) +
               " (error " + num(pc.error_deg, 2) + "°, effort " + num(pc.effort_N, 2) + " N).\n";
   }
+  if (cfg.pid_comparison) {
+    // Warm start: the best 2-parameter PD controller with Ki = 0.
+    const OptimisedController* pd2 = nullptr;
+    for (const auto& b : best)
+      if (b.controller == "2") pd2 = &b;
+    const auto pid = study.optimise(GainStructure::pid3, "cmaes", 1, cfg.effort_weight_per_N,
+                                    cfg.extra_run_evaluations, "pid_cmaes_seed1", pd2 ? &pd2->gains : nullptr);
+    if (pid.interrupted) return 130;
+    study.record_movement(pid.gains, "pid_timeseries.csv");
+    PooledCost pc;
+    study.training_cost(pid.gains, cfg.effort_weight_per_N, cfg.threads, &pc);
+    const auto with_i = study.at_target(pid.gains);
+    extras += "- PID controller (Discussion; shared Kp, Kd and integral gain Ki, warm-started from " +
+              std::string(pd2 ? "the 2-parameter PD optimum" : "the initial PD gains") + " with Ki = 0): Kp = " +
+              num(pid.parameters[0], 4) + ", Kd = " + num(pid.parameters[1], 4) + ", Ki = " + num(pid.parameters[2], 4) +
+              " s⁻¹; 12-task cost " + num(pc.cost, 3) + " (error " + num(pc.error_deg, 2) + "°, effort " +
+              num(pc.effort_N, 2) + " N). At t = T on the 12 training tasks: summed excitation of the six muscles " +
+              num(with_i.excitation_sum, 4) + ", SS error " + num(with_i.ss_error_deg, 3) + "°, " +
+              std::to_string(with_i.failed) + " failed";
+    if (pd2) {
+      study.record_movement(pd2->gains, "pd2_timeseries.csv");
+      const auto without_i = study.at_target(pd2->gains);
+      extras += "; the 2-parameter PD: " + num(without_i.excitation_sum, 4) + ", " + num(without_i.ss_error_deg, 3) +
+                "°, " + std::to_string(without_i.failed) + " failed";
+    }
+    extras += ".\n";
+    if (pd2 && cfg.pid_demo_ki > 0.0) {
+      // Not optimised: the PD optimum with a fixed integral gain, to show
+      // what integral action does at the target.
+      Eigen::VectorXd p(3);
+      p << parameters_from_gains(GainStructure::shared2, pd2->gains), cfg.pid_demo_ki;
+      const Eigen::MatrixXd G = gain_matrix(GainStructure::pid3, p);
+      study.record_movement(G, "pid_demo_timeseries.csv");
+      PooledCost dc;
+      study.training_cost(G, cfg.effort_weight_per_N, cfg.threads, &dc);
+      const auto demo = study.at_target(G);
+      extras += "- The 2-parameter PD optimum plus a fixed Ki = " + num(cfg.pid_demo_ki, 3) +
+                " s⁻¹ (`figures.pid_demo_ki`, not optimised): 12-task cost " + num(dc.cost, 3) + " (error " +
+                num(dc.error_deg, 2) + "°, effort " + num(dc.effort_N, 2) + " N); at t = T: summed excitation " +
+                num(demo.excitation_sum, 4) + ", SS error " + num(demo.ss_error_deg, 3) + "°, " +
+                std::to_string(demo.failed) + " failed.\n";
+    }
+  }
   if (cfg.low_weight_per_N > 0.0) {
     const auto lw = study.optimise(GainStructure::shared2, "cmaes", 1, cfg.low_weight_per_N, cfg.extra_run_evaluations, "low_weight_cmaes_seed1");
     if (lw.interrupted) return 130;
@@ -502,7 +582,7 @@ int run_jagodnik2010_study(const std::string& config_path, const std::string& ou
          "over trials of eq. (5)/(6); SS error is the mean over successful trials.\n\n"
       << "## Targets\n\n" << targets << "\n## Optimisation runs\n\nSee `optimisation_runs.csv` (cost, evaluations, stop reason, gains per seed) "
       << "and `gains.csv` (the best gain matrix of each controller).\n\n## Discussion comparisons\n\n" << extras
-      << "\n## Figures\n\n![Fig. 4](fig4.png)\n\n![P-only vs PD](p_only_vs_pd.png)\n\n![too-low W](low_weight.png)\n" << figures_note;
+      << "\n## Figures\n\n![Fig. 4](fig4.png)\n\n![P-only vs PD](p_only_vs_pd.png)\n\n![PID vs PD](pid_vs_pd.png)\n\n![too-low W](low_weight.png)\n" << figures_note;
   write_file_atomically((out / "report.md").string(), rep.str());
   std::printf("%s\n%s", t3md.c_str(), t4md.c_str());
   std::printf("\n%s\nreport: %s\n", targets.c_str(), (out / "report.md").c_str());

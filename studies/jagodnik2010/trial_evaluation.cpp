@@ -16,9 +16,12 @@ constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
 TrialOutcome run_trial(const MuscleRegistry& registry, const Jagodnik2010ArmOptions& arm,
                        const Eigen::MatrixXd& gains, const ReachingTask& task,
                        const TrialSettings& settings, SampleObserver* extra) {
+  if (gains.rows() != 6 || (gains.cols() != 4 && gains.cols() != 6))
+    throw std::invalid_argument("run_trial: gains must be 6x4 (PD) or 6x6 (PID: angle, velocity, integral)");
   auto model = build_model(make_jagodnik2010_arm(arm, registry));
   const Eigen::VectorXd target = task.target_deg * kRadPerDeg;
-  PDController pd(gains, target);
+  const PDController pd = gains.cols() == 6 ? PDController(gains.leftCols(4), gains.rightCols(2), target)
+                                            : PDController(gains, target);
   InitialCondition ic;
   ic.q_rad = task.start_deg * kRadPerDeg;
   ic.initial_activation = settings.initial_activation;

@@ -26,7 +26,9 @@ struct TrialOutcome {
   std::string error;
 };
 
-// One movement. Integrator failures are caught and reported in the outcome.
+// One movement. gains: 6x4 PD matrix of eq. (3), or 6x6 with the PID
+// integral gains in columns 4-5 (controller_structure.h, pid3). Integrator
+// failures are caught and reported in the outcome.
 TrialOutcome run_trial(const MuscleRegistry& registry, const Jagodnik2010ArmOptions& arm,
                        const Eigen::MatrixXd& gains, const ReachingTask& task,
                        const TrialSettings& settings, SampleObserver* extra_observer = nullptr);

@@ -127,3 +127,34 @@ TEST_CASE("robustness strengths and integrator failures are reported, not fatal"
   CHECK(s.integration_failures == 1);
   CHECK(s.failed == 1);
 }
+
+TEST_CASE("PID structure (Discussion): Ki on the angle-error integral with the PD signs", "[jagodnik][pid]") {
+  const Eigen::MatrixXd pd = gain_matrix(GainStructure::shared2, Eigen::Vector2d(0.9, 0.15));
+  const Eigen::MatrixXd G = gain_matrix(GainStructure::pid3, Eigen::Vector3d(0.9, 0.15, 0.7));
+  REQUIRE(G.rows() == 6);
+  REQUIRE(G.cols() == 6);
+  CHECK(G.leftCols(4) == pd);
+  // Integral columns: the angle columns scaled by Ki / Kp (same signs, same zeros).
+  for (int m = 0; m < 6; ++m)
+    for (int j = 0; j < 2; ++j) CHECK(G(m, 4 + j) == Approx(pd(m, j) * 0.7 / 0.9));
+  CHECK(parameters_from_gains(GainStructure::pid3, G).isApprox(Eigen::Vector3d(0.9, 0.15, 0.7)));
+  CHECK(parameters_from_gains(GainStructure::pid3, pd).isApprox(Eigen::Vector3d(0.9, 0.15, 0.0)));
+  CHECK(parameter_names(GainStructure::pid3) == std::vector<std::string>{"Kp", "Kd", "Ki"});
+  CHECK(gain_structure_from_string("pid") == GainStructure::pid3);
+
+  MuscleRegistry reg;
+  register_builtin_muscles(reg);
+  TrialSettings ts;
+  ts.simulation.duration_s = 1.0;
+  const ReachingTask task{{20, 20}, {80, 80}};
+  const TrialOutcome plain = run_trial(reg, {}, pd, task, ts);
+  const TrialOutcome ki0 = run_trial(reg, {}, gain_matrix(GainStructure::pid3, Eigen::Vector3d(0.9, 0.15, 0.0)), task, ts);
+  const TrialOutcome ki = run_trial(reg, {}, G, task, ts);
+  // Ki = 0 is the PD controller. The two integrator states still enter
+  // CVODE's error norm, so its steps differ: equal to integration accuracy.
+  CHECK(ki0.metrics.error_deg() == Approx(plain.metrics.error_deg()).epsilon(1e-4));
+  CHECK(ki0.metrics.effort_N() == Approx(plain.metrics.effort_N()).epsilon(1e-4));
+  // Ki > 0 adds stimulation while the arm is short of the target: more effort.
+  CHECK(ki.metrics.effort_N() > plain.metrics.effort_N() * 1.01);
+  CHECK_THROWS_WITH(run_trial(reg, {}, Eigen::MatrixXd::Zero(6, 5), task, ts), Catch::Contains("6x6"));
+}
