@@ -15,6 +15,8 @@
 #include <sstream>
 
 #include "engine/atomic_file.h"
+#include "engine/config_reader.h"
+#include "engine/integrator.h"
 #include "studies/freeman_ilc/freeman_study.h"
 #include "studies/freeman_ilc/ilc_run.h"
 #include "studies/freeman_ilc/linearisation_check.h"
@@ -171,6 +173,12 @@ int main(int argc, char** argv) {
       std::cout << std::endl;
     }
     write_file_atomically(out_dir + "/summary.csv", summary.str());
+  } catch (const fesarm::ConfigError& e) {  // bad input: as `fesarm simulate` (README)
+    std::cerr << "fesarm_freeman: " << e.what() << '\n';
+    return 2;
+  } catch (const fesarm::IntegrationError& e) {
+    std::cerr << "fesarm_freeman: " << e.what() << '\n';
+    return 3;
   } catch (const std::exception& e) {
     std::cerr << "fesarm_freeman: " << e.what() << '\n';
     return 1;

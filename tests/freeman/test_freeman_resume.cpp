@@ -119,3 +119,28 @@ TEST_CASE("freeman CLI resumes after SIGTERM, SIGINT and kill -9 with bit-identi
   }
   fs::remove_all(dir);
 }
+
+TEST_CASE("freeman CLI exit codes: 2 for a config error naming the key, 3 for an integrator failure",
+          "[freeman][config]") {
+  const std::string dir = make_tmp();
+  // Runs the binary on kStudy edited by `edit`; returns the exit code, stderr in err.
+  auto run = [&](const std::string& name, const std::string& study, std::string& err) {
+    const std::string cfg = dir + "/" + name + ".toml", log = dir + "/" + name + ".err";
+    fesarm::write_file_atomically(cfg, study);
+    const std::string cmd = std::string(FREEMAN_BINARY) + " " + cfg + " --out " + dir + "/" + name +
+                            " > /dev/null 2> " + log;
+    const int st = std::system(cmd.c_str());
+    err = fesarm::read_file(log);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  };
+  std::string err;
+  CHECK(run("typo", std::string(kStudy) + "[triceps]\nthreshhold_us = 40.0\n", err) == 2);
+  CHECK_THAT(err, Catch::Contains("threshhold_us"));
+  CHECK_THAT(err, Catch::Contains("typo.toml"));
+  // A maximum step of 1e-9 s exhausts CVODE's step budget in the first sample.
+  std::string steps = kStudy;
+  steps.replace(steps.find("[integrator]"), 12, "[integrator]\nmax_step_s = 1e-9");
+  CHECK(run("steps", steps, err) == 3);
+  CHECK_THAT(err, Catch::Contains("CVODE"));
+  fs::remove_all(dir);
+}
