@@ -46,6 +46,13 @@ int main(int argc, char** argv) {
   const auto tb = Clock::now();
   for (int i = 0; i < builds; ++i) build_model(make_jagodnik2010_arm(arm, registry));
   const double build_ms = 1e3 * seconds_since(tb) / builds;
+  const auto tb2 = Clock::now();
+  for (int i = 0; i < builds; ++i) {
+    ModelSpec spec = make_jagodnik2010_arm(arm, registry);
+    spec.allow_pin_tree_dynamics = false;  // no pin-tree extraction and check
+    build_model(std::move(spec));
+  }
+  const double build_simbody_ms = 1e3 * seconds_since(tb2) / builds;
 
   std::printf("| gains (Kp, Kd) | threads | s per evaluation (12 movements) | evaluations/s | ms per movement |\n");
   std::printf("|---|---|---|---|---|\n");
@@ -72,6 +79,8 @@ int main(int argc, char** argv) {
                   1e3 * med * threads / tasks.size());
     }
   }
-  std::printf("\nbuild_model() of the arm: %.2f ms (once per movement), mean of %d builds\n", build_ms, builds);
+  std::printf("\nbuild_model() of the arm: %.2f ms (once per movement), of which the pin-tree extraction and "
+              "its check against Simbody %.2f ms; mean of %d builds\n",
+              build_ms, build_ms - build_simbody_ms, builds);
   return 0;
 }
