@@ -1,9 +1,9 @@
 #!/bin/bash
 # Regenerates studies/results/freeman (run from the repository root with a
-# Release build in BUILD, default build-free). The ILC runs checkpoint per
+# Release build in BUILD, default build, as scripts/build makes). The ILC runs checkpoint per
 # trial: rerunning without --fresh resumes where a killed run stopped.
 set -euo pipefail
-BUILD=${BUILD:-build-free}
+BUILD=${BUILD:-build}
 BIN=$BUILD/studies/freeman_ilc/fesarm_freeman
 OUT=studies/results/freeman
 $BIN configs/freeman_ilc.toml --out $OUT --fresh
