@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "engine/atomic_file.h"
+#include "tests/support/cli_process.h"
 #include "studies/freeman_ilc/ilc_run.h"
 
 namespace fs = std::filesystem;
@@ -35,16 +36,10 @@ relative_tolerance = 1e-6
 absolute_tolerance = 1e-8
 )";
 
-std::string make_tmp() {
-  std::string t = (fs::temp_directory_path() / "fesarm_freeman_resume_XXXXXX").string();
-  REQUIRE(::mkdtemp(t.data()) != nullptr);
-  return t;
-}
+std::string make_tmp() { return fesarm::test::make_temp_dir("fesarm_freeman_resume"); }
 
 int run_to_end(const std::string& cfg, const std::string& out) {
-  const std::string cmd = std::string(FREEMAN_BINARY) + " " + cfg + " --out " + out + " > /dev/null 2>&1";
-  const int st = std::system(cmd.c_str());
-  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return fesarm::test::exit_code(std::string(FREEMAN_BINARY) + " " + cfg + " --out " + out + " > /dev/null 2>&1");
 }
 
 int checkpointed_trials(const std::string& ck) {
@@ -59,21 +54,9 @@ int checkpointed_trials(const std::string& ck) {
 // Start the command, wait until `trials` trials are checkpointed, send `sig`,
 // reap it; returns the wait status.
 int run_and_kill(const std::string& cfg, const std::string& out, int sig, int trials) {
-  std::fflush(nullptr);
-  const pid_t pid = ::fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) {
-    ::freopen("/dev/null", "w", stdout);
-    ::freopen("/dev/null", "w", stderr);
-    ::execl(FREEMAN_BINARY, FREEMAN_BINARY, cfg.c_str(), "--out", out.c_str(), (char*)nullptr);
-    ::_exit(127);
-  }
   const std::string ck = out + "/model_r0.07/checkpoint.txt";
-  for (int i = 0; i < 6000 && checkpointed_trials(ck) < trials; ++i) ::usleep(5000);
-  ::kill(pid, sig);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  return status;
+  return fesarm::test::run_until_then_signal({FREEMAN_BINARY, cfg, "--out", out},
+                                             [&] { return checkpointed_trials(ck) >= trials; }, sig, 5000, 6000);
 }
 
 std::vector<std::string> result_files(const std::string& out) {
@@ -129,9 +112,9 @@ TEST_CASE("freeman CLI exit codes: 2 for a config error naming the key, 3 for an
     fesarm::write_file_atomically(cfg, study);
     const std::string cmd = std::string(FREEMAN_BINARY) + " " + cfg + " --out " + dir + "/" + name +
                             " > /dev/null 2> " + log;
-    const int st = std::system(cmd.c_str());
+    const int code = fesarm::test::exit_code(cmd);
     err = fesarm::read_file(log);
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    return code;
   };
   std::string err;
   CHECK(run("typo", std::string(kStudy) + "[triceps]\nthreshhold_us = 40.0\n", err) == 2);

@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "engine/atomic_file.h"
+#include "tests/support/cli_process.h"
 
 namespace fs = std::filesystem;
 
@@ -39,15 +40,11 @@ low_weight_per_N = 0
 plot = false
 )";
 
-std::string make_tmp() {
-  std::string t = (fs::temp_directory_path() / "fesarm_resume_XXXXXX").string();
-  REQUIRE(::mkdtemp(t.data()) != nullptr);
-  return t;
-}
+std::string make_tmp() { return fesarm::test::make_temp_dir("fesarm_resume"); }
 
 int run_to_end(const std::string& cfg, const std::string& out) {
-  const std::string cmd = std::string(FESARM_BINARY) + " jagodnik2010 " + cfg + " --out " + out + " > /dev/null 2>&1";
-  return WEXITSTATUS(std::system(cmd.c_str()));
+  return fesarm::test::exit_code(std::string(FESARM_BINARY) + " jagodnik2010 " + cfg + " --out " + out +
+                                 " > /dev/null 2>&1");
 }
 
 int checkpoint_count(const std::string& out) {
@@ -61,20 +58,14 @@ int checkpoint_count(const std::string& out) {
 // Start the study, wait until it has written `checkpoints` checkpoint files
 // (plus `delay_ms`, to land mid-generation), kill it with `sig`, reap it.
 void run_and_kill(const std::string& cfg, const std::string& out, int sig, int checkpoints, int delay_ms) {
-  std::fflush(nullptr);  // no duplicated buffered output in the child
-  const pid_t pid = ::fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) {
-    ::freopen("/dev/null", "w", stdout);
-    ::freopen("/dev/null", "w", stderr);
-    ::execl(FESARM_BINARY, FESARM_BINARY, "jagodnik2010", cfg.c_str(), "--out", out.c_str(), (char*)nullptr);
-    ::_exit(127);
-  }
-  for (int i = 0; i < 1200 && checkpoint_count(out) < checkpoints; ++i) ::usleep(50000);
-  ::usleep(static_cast<useconds_t>(delay_ms) * 1000);
-  ::kill(pid, sig);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
+  fesarm::test::run_until_then_signal(
+      {FESARM_BINARY, "jagodnik2010", cfg, "--out", out},
+      [&] {
+        if (checkpoint_count(out) < checkpoints) return false;
+        ::usleep(static_cast<useconds_t>(delay_ms) * 1000);
+        return true;
+      },
+      sig, 50000, 1200);
 }
 
 }  // namespace
@@ -118,7 +109,7 @@ TEST_CASE("the study resumes after kill -9, SIGTERM and SIGINT with identical re
     ::usleep(200000);
     const std::string second = std::string(FESARM_BINARY) + " jagodnik2010 " + cfg + " --out " + dir +
                                "/busy > /dev/null 2> " + dir + "/busy_err.txt";
-    CHECK(WEXITSTATUS(std::system(second.c_str())) == 2);
+    CHECK(fesarm::test::exit_code(second) == 2);
     CHECK_THAT(fesarm::read_file(dir + "/busy_err.txt"), Catch::Contains("another fesarm process"));
     ::kill(pid, SIGKILL);
     ::waitpid(pid, nullptr, 0);
@@ -126,7 +117,7 @@ TEST_CASE("the study resumes after kill -9, SIGTERM and SIGINT with identical re
   // A changed problem is refused for the same output directory.
   const std::string cmd = std::string(FESARM_BINARY) + " jagodnik2010 " + cfg + " --out " + dir +
                           "/straight --set muscle.constants.fl_width=0.6 > /dev/null 2> " + dir + "/err.txt";
-  CHECK(WEXITSTATUS(std::system(cmd.c_str())) == 2);
+  CHECK(fesarm::test::exit_code(cmd) == 2);
   CHECK_THAT(fesarm::read_file(dir + "/err.txt"), Catch::Contains("different problem") && Catch::Contains("fl_width"));
   fs::remove_all(dir);
 }
