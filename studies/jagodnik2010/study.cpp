@@ -484,7 +484,7 @@ int run_jagodnik2010_study(const std::string& config_path, const std::string& ou
     extras += "- PID controller (Discussion; shared Kp, Kd and integral gain Ki, warm-started from " +
               std::string(pd2 ? "the 2-parameter PD optimum" : "the initial PD gains") + " with Ki = 0): Kp = " +
               num(pid.parameters[0], 4) + ", Kd = " + num(pid.parameters[1], 4) + ", Ki = " + num(pid.parameters[2], 4) +
-              " s⁻¹; 12-task cost " + num(pc.cost, 3) + " (error " + num(pc.error_deg, 2) + "°, effort " +
+              " rad⁻¹ s⁻¹; 12-task cost " + num(pc.cost, 3) + " (error " + num(pc.error_deg, 2) + "°, effort " +
               num(pc.effort_N, 2) + " N). At t = T on the 12 training tasks: summed excitation of the six muscles " +
               num(with_i.excitation_sum, 4) + ", SS error " + num(with_i.ss_error_deg, 3) + "°, " +
               std::to_string(with_i.failed) + " failed";
@@ -506,7 +506,7 @@ int run_jagodnik2010_study(const std::string& config_path, const std::string& ou
       study.training_cost(G, cfg.effort_weight_per_N, cfg.threads, &dc);
       const auto demo = study.at_target(G);
       extras += "- The 2-parameter PD optimum plus a fixed Ki = " + num(cfg.pid_demo_ki, 3) +
-                " s⁻¹ (`figures.pid_demo_ki`, not optimised): 12-task cost " + num(dc.cost, 3) + " (error " +
+                " rad⁻¹ s⁻¹ (`figures.pid_demo_ki`, not optimised): 12-task cost " + num(dc.cost, 3) + " (error " +
                 num(dc.error_deg, 2) + "°, effort " + num(dc.effort_N, 2) + " N); at t = T: summed excitation " +
                 num(demo.excitation_sum, 4) + ", SS error " + num(demo.ss_error_deg, 3) + "°, " +
                 std::to_string(demo.failed) + " failed.\n";

@@ -40,7 +40,7 @@ struct Jagodnik2010StudyConfig {
   double mass_test_scale = 2.0;
   bool p_only_comparison = true;               // Discussion: P-only vs PD
   bool pid_comparison = true;                  // Discussion: PID vs PD
-  double pid_demo_ki = 2.0;                    // s^-1: PD optimum plus this Ki; 0 = off
+  double pid_demo_ki = 2.0;                    // 1/(rad s): PD optimum plus this Ki; 0 = off
   double low_weight_per_N = 0.005;             // "too low W" run; 0 = off
   long extra_run_evaluations = 120;            // CMA-ES budget of the two extra runs
   bool make_figures = true;
