@@ -45,6 +45,7 @@ ModelSpec make_jagodnik2010_arm(const Jagodnik2010ArmOptions& o, const MuscleReg
     throw std::invalid_argument("arm.friction_Nm must be >= 0");
   if (!(o.friction_smoothing_radps > 0.0))
     throw std::invalid_argument("arm.friction_smoothing_radps must be > 0");
+  validate(o.recruitment);
   const PlanarSegment upper = jagodnik2010_upper_arm();
   const PlanarSegment fore = jagodnik2010_forearm();
 
@@ -79,8 +80,10 @@ ModelSpec make_jagodnik2010_arm(const Jagodnik2010ArmOptions& o, const MuscleReg
     p.tendon_slack_length_m = row.tendon_slack_length_m;
     Eigen::VectorXd d(2);
     d << row.d1_m, row.d2_m;
-    spec.muscles.push_back({registry.make(o.muscle_model, p, o.muscle_constants),
-                            std::make_unique<ConstantMomentArmPath>(row.a0_m, d)});
+    std::unique_ptr<MuscleModel> muscle = registry.make(o.muscle_model, p, o.muscle_constants);
+    if (!o.recruitment.is_identity())  // sensitivity option; the paper's arm has none
+      muscle = std::make_unique<RecruitedMuscle>(std::move(muscle), o.recruitment);
+    spec.muscles.push_back({std::move(muscle), std::make_unique<ConstantMomentArmPath>(row.a0_m, d)});
     const std::string k = std::string("muscle.") + row.name + ".";
     spec.parameters[k + "max_force_N"] = p.max_isometric_force_N;
     spec.parameters[k + "optimal_fibre_length_m"] = p.optimal_fibre_length_m;
@@ -101,6 +104,10 @@ ModelSpec make_jagodnik2010_arm(const Jagodnik2010ArmOptions& o, const MuscleReg
   seg("forearm", fore);
   spec.parameters["friction.torque_Nm"] = o.friction_Nm;
   spec.parameters["friction.smoothing_radps"] = o.friction_smoothing_radps;
+  if (!o.recruitment.is_identity()) {
+    spec.parameters["recruitment.threshold"] = o.recruitment.threshold;
+    spec.parameters["recruitment.exponent"] = o.recruitment.exponent;
+  }
   return spec;
 }
 

@@ -9,6 +9,7 @@
 
 #include "engine/model.h"
 #include "muscles/muscle_registry.h"
+#include "muscles/recruitment_curve.h"
 
 namespace fesarm {
 
@@ -41,6 +42,7 @@ struct Jagodnik2010ArmOptions {
   std::array<double, 6> strength_scale{1, 1, 1, 1, 1, 1};  // x Fmax, per Table-2 muscle
   std::string muscle_model = "mclean2003";
   NamedValues muscle_constants;            // overrides of the model's defaults
+  RecruitmentCurve recruitment;            // stimulation -> excitation; identity = the paper
   bool include_muscles = true;             // false: bare two-link arm (tests)
 };
 

@@ -3,6 +3,7 @@ add_library(fesarm_muscles STATIC
   muscle_registry.cpp
   hill_curves.cpp
   mclean2003_muscle.cpp
+  recruitment_curve.cpp
   freeman_triceps.cpp
   builtin_muscles.cpp)
 target_include_directories(fesarm_muscles PUBLIC ${PROJECT_SOURCE_DIR})

@@ -216,3 +216,27 @@ TEST_CASE("study config: string-array keys are checked against their allowed val
   CHECK(cfg.controllers == std::vector<std::string>{"16", "24"});
   CHECK(cfg.tests.size() == 4);  // default: all four tests
 }
+
+TEST_CASE("recruitment curve keys: range errors, round trip, absent at the default", "[config][recruitment]") {
+  const std::string bad = read_error(std::string(kGains) + "[muscle]\nrecruitment_threshold = 1.5\n");
+  CHECK_THAT(bad, Catch::Contains("bad.toml") && Catch::Contains("muscle.recruitment_threshold") &&
+                      Catch::Contains("1.5"));
+  CHECK_THAT(read_error(std::string(kGains) + "[muscle]\nrecruitment_exponent = -1\n"),
+             Catch::Contains("muscle.recruitment_exponent"));
+
+  MuscleRegistry reg;
+  register_builtin_muscles(reg);
+  // The default writes no recruitment key: study checkpoints' problem.toml
+  // files made before the option existed must still match.
+  const ReachSetup plain = read_reach_setup(Config::from_string(kGains, "ok.toml"), reg);
+  CHECK_FALSE(muscle_table(plain.arm, reg).contains("recruitment_threshold"));
+  const ReachSetup set = read_reach_setup(
+      Config::from_string(kGains, "ok.toml", {"muscle.recruitment_threshold=0.03", "muscle.recruitment_exponent=1.25"}), reg);
+  CHECK(set.arm.recruitment.threshold == 0.03);
+  CHECK(set.arm.recruitment.exponent == 1.25);
+  std::ostringstream eff;
+  eff << effective_config(set, reg);
+  const ReachSetup again = read_reach_setup(Config::from_string(eff.str(), "eff.toml"), reg);
+  CHECK(again.arm.recruitment.threshold == 0.03);
+  CHECK(again.arm.recruitment.exponent == 1.25);
+}

@@ -53,6 +53,9 @@ Jagodnik2010ArmOptions read_arm_options(const Config& c, const MuscleRegistry& r
     arm.muscle_constants[key] =
         c.number("muscle.constants." + key, spec->default_value, spec->min_value, spec->max_value);
   }
+  // Sensitivity option (muscles/recruitment_curve.h); the paper has none.
+  arm.recruitment.threshold = c.number("muscle.recruitment_threshold", 0.0, 0.0, 0.99);
+  arm.recruitment.exponent = c.number("muscle.recruitment_exponent", 1.0, 0.1, 10.0);
   return arm;
 }
 
@@ -117,7 +120,14 @@ toml::table muscle_table(const Jagodnik2010ArmOptions& arm, const MuscleRegistry
   toml::table constants;
   for (const auto& [k, v] : registry.resolve_constants(arm.muscle_model, arm.muscle_constants))
     constants.insert(k, v);
-  return toml::table{{"model", arm.muscle_model}, {"constants", constants}};
+  toml::table t{{"model", arm.muscle_model}, {"constants", constants}};
+  // Written only when set: this table is part of a study's problem.toml, and
+  // checkpoints made before the option existed must stay resumable.
+  if (!arm.recruitment.is_identity()) {
+    t.insert("recruitment_threshold", arm.recruitment.threshold);
+    t.insert("recruitment_exponent", arm.recruitment.exponent);
+  }
+  return t;
 }
 
 toml::table integrator_table(const SimulationSettings& simulation) {
