@@ -27,6 +27,15 @@ inline constexpr Table4Row kTable4[] = {
     {"2", "friction", 6.08, 4.06, 26.83, 14},     {"2", "doubled_mass", 6.18, 1.55, 34.50, 0},
 };
 
+// §3.1: "The largest differences between corresponding gains for different
+// optimizations of the same controller were 9.27%, 12.01% and 0.12% for 24-,
+// 16- and 2-parameter controllers" (two SA seeds each).
+struct SeedGainDifference {
+  const char* controller;
+  double largest_percent;
+};
+inline constexpr SeedGainDifference kSeedGainDifference[] = {{"24", 9.27}, {"16", 12.01}, {"2", 0.12}};
+
 inline const Table3Row* table3(const std::string& c) {
   for (const auto& r : kTable3)
     if (c == r.controller) return &r;
@@ -35,6 +44,11 @@ inline const Table3Row* table3(const std::string& c) {
 inline const Table4Row* table4(const std::string& c, const std::string& t) {
   for (const auto& r : kTable4)
     if (c == r.controller && t == r.test) return &r;
+  return nullptr;
+}
+inline const SeedGainDifference* seed_gain_difference(const std::string& c) {
+  for (const auto& r : kSeedGainDifference)
+    if (c == r.controller) return &r;
   return nullptr;
 }
 

@@ -16,6 +16,7 @@
 #include "studies/jagodnik2010/controller_structure.h"
 #include "studies/jagodnik2010/paper_values.h"
 #include "studies/jagodnik2010/reach_config.h"
+#include "studies/jagodnik2010/seed_agreement.h"
 #include "studies/stop_signal.h"
 #include "studies/version.h"
 
@@ -348,7 +349,7 @@ int run_jagodnik2010_study(const std::string& config_path, const std::string& ou
         return 130;
       }
     }
-  // Best run per controller, and the seed-to-seed spread of the gains.
+  // Best run per controller; every run is compared with it in seed_agreement.csv.
   std::vector<OptimisedController> best;
   std::string runs_csv =
       "controller,optimiser,seed,cost,evaluations,session_evaluations,resumed,stop_reason,session_wall_s,parameters\n";
@@ -366,6 +367,11 @@ int run_jagodnik2010_study(const std::string& config_path, const std::string& ou
     runs_csv += "\n";
   }
   write_file_atomically((out / "optimisation_runs.csv").string(), runs_csv);
+  std::vector<SeedRun> seed_runs;
+  for (const auto& r : runs) seed_runs.push_back({r.controller, r.seed, r.cost, r.gains});
+  const std::vector<SeedAgreement> agreement = seed_agreement(seed_runs);
+  write_file_atomically((out / "seed_agreement.csv").string(), seed_agreement_csv(agreement));
+  const std::string agreement_md = seed_agreement_markdown(agreement);
 
   // 2. Table 3: the optimised controllers on the 12 training tasks.
   std::string t3csv = "controller,quantity,paper,fesarm,difference_percent\n";
@@ -581,7 +587,12 @@ int run_jagodnik2010_study(const std::string& config_path, const std::string& ou
       << " tasks; the paper's count is scaled to the same number of tasks. Mean error and effort are means "
          "over trials of eq. (5)/(6); SS error is the mean over successful trials.\n\n"
       << "## Targets\n\n" << targets << "\n## Optimisation runs\n\nSee `optimisation_runs.csv` (cost, evaluations, stop reason, gains per seed) "
-      << "and `gains.csv` (the best gain matrix of each controller).\n\n## Discussion comparisons\n\n" << extras
+      << "and `gains.csv` (the best gain matrix of each controller).\n\n"
+      << (agreement_md.empty() ? std::string()
+                               : "## Seed agreement\n\nEach run compared with the best run of its controller "
+                                 "(`seed_agreement.csv`). Runs from different seeds that end at the same cost with the "
+                                 "same gains found one optimum (Jagodnik 2010 §2.4).\n\n" + agreement_md + "\n")
+      << "## Discussion comparisons\n\n" << extras
       << "\n## Figures\n\n![Fig. 4](fig4.png)\n\n![P-only vs PD](p_only_vs_pd.png)\n\n![PID vs PD](pid_vs_pd.png)\n\n![too-low W](low_weight.png)\n" << figures_note;
   write_file_atomically((out / "report.md").string(), rep.str());
   std::printf("%s\n%s", t3md.c_str(), t4md.c_str());

@@ -78,6 +78,9 @@ TEST_CASE("the study resumes after kill -9, SIGTERM and SIGINT with identical re
   const std::string t3 = fesarm::read_file(dir + "/straight/table3.csv");
   const std::string t4 = fesarm::read_file(dir + "/straight/table4.csv");
   const std::string gains = fesarm::read_file(dir + "/straight/gains.csv");
+  const std::string agreement = fesarm::read_file(dir + "/straight/seed_agreement.csv");
+  // Two seeds per controller: the report compares them (Jagodnik 2010 §3.1).
+  CHECK_THAT(fesarm::read_file(dir + "/straight/report.md"), Catch::Contains("## Seed agreement"));
 
   int k = 0;
   for (int sig : {SIGKILL, SIGTERM, SIGINT}) {
@@ -92,6 +95,7 @@ TEST_CASE("the study resumes after kill -9, SIGTERM and SIGINT with identical re
     CHECK(fesarm::read_file(out + "/table3.csv") == t3);
     CHECK(fesarm::read_file(out + "/table4.csv") == t4);
     CHECK(fesarm::read_file(out + "/gains.csv") == gains);
+    CHECK(fesarm::read_file(out + "/seed_agreement.csv") == agreement);
   }
   // A second process on the same output directory is refused while the first runs.
   {
