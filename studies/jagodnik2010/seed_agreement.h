@@ -1,6 +1,6 @@
 #pragma once
 // Do the optimisation runs of one controller structure agree? Jagodnik 2010
-// §2.4 runs simulated annealing twice per structure, from different seeds, to
+// §2.3.1 runs simulated annealing twice per structure, from different seeds, to
 // check that the optimum found is global: two runs that end at the same cost
 // with the same gains found one optimum, not two local ones.
 #include <cstdint>

@@ -591,7 +591,7 @@ int run_jagodnik2010_study(const std::string& config_path, const std::string& ou
       << (agreement_md.empty() ? std::string()
                                : "## Seed agreement\n\nEach run compared with the best run of its controller "
                                  "(`seed_agreement.csv`). Runs from different seeds that end at the same cost with the "
-                                 "same gains found one optimum (Jagodnik 2010 §2.4).\n\n" + agreement_md + "\n")
+                                 "same gains found one optimum (Jagodnik 2010 §2.3.1, §3.1).\n\n" + agreement_md + "\n")
       << "## Discussion comparisons\n\n" << extras
       << "\n## Figures\n\n![Fig. 4](fig4.png)\n\n![P-only vs PD](p_only_vs_pd.png)\n\n![PID vs PD](pid_vs_pd.png)\n\n![too-low W](low_weight.png)\n" << figures_note;
   write_file_atomically((out / "report.md").string(), rep.str());
