@@ -1,7 +1,11 @@
 // Benchmark (Release): evaluations per second of the Jagodnik 2010 cost
 // f(G) = f_error + W f_effort over the 12 training tasks (what every SA or
 // CMA-ES step costs), on 1 and 2 threads, and how much of a movement is the
-// per-trial model build. Gains: 2-parameter structure, the study's initial
+// per-trial model build, and the two dense linear solvers of the Newton
+// iterations side by side (SUNDIALS' SUNLinSol_Dense and fesarm's
+// engine/dense_lu_solver.h; alternating runs on one thread, timed in thread
+// CPU so that other jobs on the machine distort less; the costs must agree
+// to the last bit). Gains: 2-parameter structure, the study's initial
 // point (Kp 1, Kd 0.2) and the first CMA-ES optimum (Kp 0.956134, Kd 0.136090,
 // studies/results/jagodnik2010/cmaes_simbody_engine/gains.csv; kept fixed so
 // that figures stay comparable across engine versions). Prints Markdown for
@@ -11,6 +15,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <vector>
 
 #include "arm_models/jagodnik2010_arm.h"
@@ -26,6 +31,17 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+double thread_cpu_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
 
 Eigen::MatrixXd two_parameter_gains(double kp, double kd) {
   return gain_matrix(GainStructure::shared2, Eigen::Vector2d(kp, kd));
@@ -73,11 +89,35 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "cost differs between 1 and 2 threads: %.17g vs %.17g\n", cost1, cost);
         return 1;
       }
-      std::sort(t.begin(), t.end());
-      const double med = t[t.size() / 2];
+      const double med = median(t);
       std::printf("| (%.3f, %.3f), cost %.4f | %d | %.3f | %.2f | %.1f |\n", kp, kd, cost, threads, med, 1.0 / med,
                   1e3 * med * threads / tasks.size());
     }
+  }
+  // The linear solver of the Newton iterations, side by side.
+  {
+    const Eigen::MatrixXd G = two_parameter_gains(0.956134, 0.136090);
+    const char* solvers[2] = {"sundials_dense", "dense_lu"};
+    std::vector<double> cpu[2];
+    double cost[2] = {0.0, 0.0};
+    for (int r = 0; r < reps; ++r)
+      for (int k = 0; k < 2; ++k) {
+        TrialSettings s = settings;
+        s.simulation.integrator.linear_solver = solvers[k];
+        const double c0 = thread_cpu_s();
+        const auto trials = run_trials(registry, {arm}, G, tasks, s, 1);
+        cpu[k].push_back(thread_cpu_s() - c0);
+        cost[k] = pooled_cost(trials, 0.05).cost;
+      }
+    if (cost[0] != cost[1]) {
+      std::fprintf(stderr, "cost differs between the linear solvers: %.17g vs %.17g\n", cost[0], cost[1]);
+      return 1;
+    }
+    std::printf("\n| linear solver, gains (0.956, 0.136), 1 thread | CPU s per evaluation (median of %d) | "
+                "ratio to sundials_dense |\n|---|---|---|\n", reps);
+    for (int k = 0; k < 2; ++k)
+      std::printf("| %s | %.4f | %.3f |\n", solvers[k], median(cpu[k]), median(cpu[k]) / median(cpu[0]));
+    std::printf("(cost %.17g with both)\n", cost[0]);
   }
   std::printf("\nbuild_model() of the arm: %.2f ms (once per movement), of which the pin-tree extraction and "
               "its check against Simbody %.2f ms; mean of %d builds\n",

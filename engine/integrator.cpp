@@ -30,6 +30,9 @@ void validate(const IntegratorSettings& s) {
     throw std::invalid_argument("integrator.max_step_s must be >= 0");
   if (s.max_order < 1 || s.max_order > 5)
     throw std::invalid_argument("integrator.max_order must be in [1, 5]");
+  if (s.linear_solver != "dense_lu" && s.linear_solver != "sundials_dense")
+    throw std::invalid_argument("integrator linear_solver = '" + s.linear_solver +
+                                "' is unknown (known: dense_lu, sundials_dense)");
 }
 
 std::unique_ptr<Integrator> make_integrator(const IntegratorSettings& settings,

@@ -26,6 +26,10 @@ struct IntegratorSettings {
   long max_steps_per_output = 20000;
   double max_step_s = 0.0;        // 0 = no limit
   int max_order = 5;
+  // Dense linear solver of the Newton iterations: "dense_lu" (fesarm's,
+  // engine/dense_lu_solver.h, default) or "sundials_dense" (SUNDIALS'
+  // SUNLinSol_Dense). Same arithmetic, identical results; the first is faster.
+  std::string linear_solver = "dense_lu";
 };
 
 struct IntegratorStats {

@@ -1,9 +1,13 @@
 // CVODE (BDF, Newton, dense direct solver with difference-quotient Jacobian)
-// and IDA (the same on the implicit residual). SUNDIALS 6 API.
+// and IDA (the same on the implicit residual). SUNDIALS 6 API. The dense
+// solver is fesarm's (engine/dense_lu_solver.h) unless the settings ask for
+// SUNDIALS' own; the two give identical results.
 //
 // Link-order note: this file must resolve N_V*/SUN* to SUNDIALS 6, not to
 // the old copies inside Simbody's libSimTKmath (see cmake/Dependencies.cmake).
 #include "engine/sundials_integrators.h"
+
+#include "engine/dense_lu_solver.h"
 
 #include <cmath>
 #include <cstdlib>
@@ -27,12 +31,13 @@ struct Sundials {
   N_Vector yp = nullptr;
   SUNMatrix A = nullptr;
   SUNLinearSolver LS = nullptr;
-  explicit Sundials(int n, bool with_yp) {
+  Sundials(int n, bool with_yp, const std::string& linear_solver) {
     if (SUNContext_Create(nullptr, &ctx) != 0) throw std::runtime_error("SUNContext_Create failed");
     y = N_VNew_Serial(n, ctx);
     if (with_yp) yp = N_VNew_Serial(n, ctx);
     A = SUNDenseMatrix(n, n, ctx);
-    LS = SUNLinSol_Dense(y, A, ctx);
+    LS = linear_solver == "sundials_dense" ? SUNLinSol_Dense(y, A, ctx)
+                                           : make_dense_lu_solver(y, A, ctx);
     if (!y || !A || !LS || (with_yp && !yp)) throw std::runtime_error("SUNDIALS allocation failed");
   }
   ~Sundials() {
@@ -93,7 +98,7 @@ std::string sundials_message(const char* method, const char* what, int flag, dou
 class CvodeIntegrator final : public Integrator {
  public:
   CvodeIntegrator(const IntegratorSettings& s, OdeProblem& p)
-      : settings_(s), n_(p.size()), sun_(n_, false) {
+      : settings_(s), n_(p.size()), sun_(n_, false, s.linear_solver) {
     cb_.problem = &p;
     cb_.n = n_;
   }
@@ -172,7 +177,7 @@ class CvodeIntegrator final : public Integrator {
 class IdaIntegrator final : public Integrator {
  public:
   IdaIntegrator(const IntegratorSettings& s, OdeProblem& p)
-      : settings_(s), n_(p.size()), sun_(n_, true) {
+      : settings_(s), n_(p.size()), sun_(n_, true, s.linear_solver) {
     cb_.problem = &p;
     cb_.n = n_;
   }

@@ -1,0 +1,135 @@
+#include "engine/dense_lu_solver.h"
+
+#include <cmath>
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include <nvector/nvector_serial.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+namespace fesarm {
+
+sunindextype dense_lu_factor(double* a, sunindextype n, sunindextype* pivots) {
+  for (sunindextype k = 0; k < n; ++k) {
+    double* col_k = a + k * n;
+    sunindextype pivot_row = k;  // first row of largest |a_ik|, i >= k
+    for (sunindextype i = k + 1; i < n; ++i)
+      if (std::fabs(col_k[i]) > std::fabs(col_k[pivot_row])) pivot_row = i;
+    pivots[k] = pivot_row;
+    if (col_k[pivot_row] == 0.0) return k + 1;
+    if (pivot_row != k)
+      for (sunindextype j = 0; j < n; ++j) std::swap(a[j * n + pivot_row], a[j * n + k]);
+    const double reciprocal = 1.0 / col_k[k];
+    for (sunindextype i = k + 1; i < n; ++i) col_k[i] *= reciprocal;  // multipliers l_ik
+    for (sunindextype j = k + 1; j < n; ++j) {
+      double* __restrict col_j = a + j * n;
+      const double* __restrict l = col_k;
+      const double a_kj = col_j[k];
+      if (a_kj != 0.0)
+        for (sunindextype i = k + 1; i < n; ++i) col_j[i] -= a_kj * l[i];
+    }
+  }
+  return 0;
+}
+
+void dense_lu_solve(const double* __restrict a, sunindextype n, const sunindextype* pivots,
+                    double* __restrict b) {
+  for (sunindextype k = 0; k < n; ++k)
+    if (pivots[k] != k) std::swap(b[k], b[pivots[k]]);
+  for (sunindextype k = 0; k + 1 < n; ++k) {  // L y = P b
+    const double* col_k = a + k * n;
+    const double b_k = b[k];
+    for (sunindextype i = k + 1; i < n; ++i) b[i] -= col_k[i] * b_k;
+  }
+  for (sunindextype k = n - 1; k > 0; --k) {  // U x = y
+    const double* col_k = a + k * n;
+    b[k] /= col_k[k];
+    const double b_k = b[k];
+    for (sunindextype i = 0; i < k; ++i) b[i] -= col_k[i] * b_k;
+  }
+  if (n > 0) b[0] /= a[0];
+}
+
+namespace {
+
+struct Content {
+  sunindextype n = 0;
+  std::vector<sunindextype> pivots;
+  sunindextype last_flag = 0;
+};
+
+Content& content(SUNLinearSolver S) { return *static_cast<Content*>(S->content); }
+
+SUNLinearSolver_Type get_type(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
+SUNLinearSolver_ID get_id(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
+
+int initialize(SUNLinearSolver S) {
+  content(S).last_flag = SUNLS_SUCCESS;
+  return SUNLS_SUCCESS;
+}
+
+bool matches(SUNLinearSolver S, SUNMatrix A) {
+  return SUNMatGetID(A) == SUNMATRIX_DENSE && SUNDenseMatrix_Rows(A) == content(S).n &&
+         SUNDenseMatrix_Columns(A) == content(S).n && SUNDenseMatrix_Data(A) != nullptr;
+}
+
+int setup(SUNLinearSolver S, SUNMatrix A) {
+  if (!S || !A) return SUNLS_MEM_NULL;
+  Content& c = content(S);
+  if (!matches(S, A)) return static_cast<int>(c.last_flag = SUNLS_ILL_INPUT);
+  c.last_flag = dense_lu_factor(SUNDenseMatrix_Data(A), c.n, c.pivots.data());
+  return c.last_flag > 0 ? SUNLS_LUFACT_FAIL : SUNLS_SUCCESS;  // > 0: singular, recoverable
+}
+
+int solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, realtype /*tol*/) {
+  if (!S || !A || !x || !b) return SUNLS_MEM_NULL;
+  Content& c = content(S);
+  if (!matches(S, A) || N_VGetLength(x) != c.n || N_VGetArrayPointer(x) == nullptr)
+    return static_cast<int>(c.last_flag = SUNLS_ILL_INPUT);
+  N_VScale(1.0, b, x);  // x = b
+  dense_lu_solve(SUNDenseMatrix_Data(A), c.n, c.pivots.data(), N_VGetArrayPointer(x));
+  c.last_flag = SUNLS_SUCCESS;
+  return SUNLS_SUCCESS;
+}
+
+sunindextype last_flag(SUNLinearSolver S) { return S ? content(S).last_flag : -1; }
+
+int space(SUNLinearSolver S, long* real_words, long* integer_words) {
+  *real_words = 0;
+  *integer_words = 2 + static_cast<long>(content(S).n);
+  return SUNLS_SUCCESS;
+}
+
+int free_solver(SUNLinearSolver S) {
+  if (!S) return SUNLS_SUCCESS;
+  delete static_cast<Content*>(S->content);  // owned by S since make_dense_lu_solver
+  S->content = nullptr;
+  SUNLinSolFreeEmpty(S);
+  return SUNLS_SUCCESS;
+}
+
+}  // namespace
+
+SUNLinearSolver make_dense_lu_solver(N_Vector y, SUNMatrix A, SUNContext ctx) {
+  if (!y || !A || SUNMatGetID(A) != SUNMATRIX_DENSE) return nullptr;
+  const sunindextype n = SUNDenseMatrix_Rows(A);
+  if (SUNDenseMatrix_Columns(A) != n || N_VGetLength(y) != n) return nullptr;
+  auto c = std::make_unique<Content>();
+  c->n = n;
+  c->pivots.assign(static_cast<std::size_t>(n), 0);
+  SUNLinearSolver S = SUNLinSolNewEmpty(ctx);
+  if (!S) return nullptr;
+  S->ops->gettype = get_type;
+  S->ops->getid = get_id;
+  S->ops->initialize = initialize;
+  S->ops->setup = setup;
+  S->ops->solve = solve;
+  S->ops->lastflag = last_flag;
+  S->ops->space = space;
+  S->ops->free = free_solver;
+  S->content = c.release();
+  return S;
+}
+
+}  // namespace fesarm
