@@ -11,9 +11,10 @@
 // with the unit lower factor and back substitution with the upper one.
 //
 // Why it exists: speed. SUNDIALS' kernels reach the matrix through an array
-// of column pointers, which keeps the compiler from vectorising the inner
-// loops; these run over the contiguous column-major storage of the same
-// SUNDIALS dense matrix. Figures in bench/RESULTS.md.
+// of column pointers; these loops run over the contiguous column-major
+// storage of the same SUNDIALS dense matrix, with the columns and the
+// right-hand side declared not to alias, and take 9-10 % less CPU per
+// Jagodnik cost evaluation (bench/RESULTS.md).
 #include <sundials/sundials_linearsolver.h>
 #include <sundials/sundials_matrix.h>
 #include <sundials/sundials_nvector.h>
