@@ -53,11 +53,6 @@ std::unique_ptr<ProcessGroup> start_process_group();
 // True in a build with FESARM_WITH_MPI.
 bool built_with_mpi();
 
-// For the executables that do not distribute (fesarm_liao, fesarm_freeman):
-// throws BadInput (exit 2) naming `program` if started as one of several
-// ranks, instead of N copies running the same study into one folder.
-void require_one_process(const std::string& program);
-
 // Size of the job as the launcher announces it in the environment
 // (OMPI_COMM_WORLD_SIZE, PMI_SIZE, PMIX size via SLURM_NTASKS); 1 if none.
 int launcher_world_size();

@@ -44,13 +44,6 @@ int launcher_world_size() {
   return 1;
 }
 
-void require_one_process(const std::string& program) {
-  if (launcher_world_size() > 1)
-    throw BadInput(program + " runs as one process (threads inside), not as " +
-                   std::to_string(launcher_world_size()) +
-                   " MPI ranks: start it without mpirun/srun -n (only fesarm jagodnik2010 distributes; docs/cluster.md)");
-}
-
 double mpi_reply_timeout_s() {
   const char* v = std::getenv("FESARM_MPI_TIMEOUT_S");
   if (!v || !*v) return 3600.0;

@@ -9,9 +9,11 @@ add_library(fesarm_freeman_ilc STATIC
   ilc_run.cpp
   linearisation_check.cpp
   freeman_report.cpp
-  engine_trial.cpp)
+  engine_trial.cpp
+  freeman_trial_message.cpp
+  freeman_runs.cpp)
 target_include_directories(fesarm_freeman_ilc PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(fesarm_freeman_ilc PUBLIC fesarm::freeman fesarm::engine)
+target_link_libraries(fesarm_freeman_ilc PUBLIC fesarm::freeman fesarm::engine fesarm::optimisation)
 add_library(fesarm::freeman_ilc ALIAS fesarm_freeman_ilc)
 
 # The library target fesarm_freeman (arm_models/freeman) owns the name, so

@@ -87,11 +87,10 @@ Eigen::VectorXd IlcUpdate::next(const Eigen::VectorXd& v, const Eigen::VectorXd&
   return v + settings_.beta * adjoint(model_, e);  // eq. (22)
 }
 
-IlcCheckpoint run_ilc(const FreemanContext& ctx, const DiscreteModel& design, const IlcRunOptions& o) {
+IlcCheckpoint start_ilc(const FreemanContext& ctx, const IlcRunOptions& o) {
   namespace fs = std::filesystem;
   fs::create_directories(o.out_dir);
-  const Reference& ref = ctx.reference;
-  const int N = ref.N;
+  const int N = ctx.reference.N;
   const std::string ck_path = (fs::path(o.out_dir) / "checkpoint.txt").string();
   IlcCheckpoint c;
   if (o.resume && fs::exists(ck_path)) {
@@ -101,10 +100,35 @@ IlcCheckpoint run_ilc(const FreemanContext& ctx, const DiscreteModel& design, co
                                "' was made with a different configuration; rerun with --fresh");
     if (c.v.size() != N) throw BadInput("checkpoint '" + ck_path + "': input length does not match the config");
   } else {
-    c.v = ref.q.col(1).head(N);  // v_0 = ϑf* (the feedback system alone)
+    c.v = ctx.reference.q.col(1).head(N);  // v_0 = ϑf* (the feedback system alone)
     c.config_digest = o.config_digest;
   }
-  const IlcUpdate update(design, ctx.study.ilc, N);
+  return c;
+}
+
+void record_ilc_trial(const Reference& ref, const IlcUpdate& update, const IlcRunOptions& o, const TrialResult& r,
+                      IlcCheckpoint& c) {
+  namespace fs = std::filesystem;
+  if (o.write_trials) {
+    char name[32];
+    std::snprintf(name, sizeof name, "trial_%02d.csv", c.next_trial + 1);
+    write_file_atomically((fs::path(o.out_dir) / name).string(), trial_csv(r, ref));
+  }
+  c.rms_hand_error_mm.push_back(r.rms_hand_error_mm);
+  c.rms_thf_error_deg.push_back(r.rms_thf_error_deg);
+  c.v = update.next(c.v, r.e_rad);
+  ++c.next_trial;
+  std::ostringstream norms;
+  norms << "trial,rms_hand_error_mm,rms_thf_error_deg\n";
+  for (std::size_t i = 0; i < c.rms_hand_error_mm.size(); ++i)
+    norms << i + 1 << ',' << fmt(c.rms_hand_error_mm[i]) << ',' << fmt(c.rms_thf_error_deg[i]) << '\n';
+  write_file_atomically((fs::path(o.out_dir) / "norms.csv").string(), norms.str());
+  write_file_atomically((fs::path(o.out_dir) / "checkpoint.txt").string(), to_text(c));
+}
+
+IlcCheckpoint run_ilc(const FreemanContext& ctx, const DiscreteModel& design, const IlcRunOptions& o) {
+  IlcCheckpoint c = start_ilc(ctx, o);
+  const IlcUpdate update(design, ctx.study.ilc, ctx.reference.N);
   int done = 0;
   while (c.next_trial < ctx.study.ilc.trials) {
     if (o.stop_after_trials >= 0 && done >= o.stop_after_trials) break;
@@ -114,22 +138,8 @@ IlcCheckpoint run_ilc(const FreemanContext& ctx, const DiscreteModel& design, co
     } catch (const SimulationInterrupted&) {
       break;  // the checkpoint of the last finished trial stands; resumed, this trial is rerun
     }
-    if (o.write_trials) {
-      char name[32];
-      std::snprintf(name, sizeof name, "trial_%02d.csv", c.next_trial + 1);
-      write_file_atomically((fs::path(o.out_dir) / name).string(), trial_csv(r, ref));
-    }
-    c.rms_hand_error_mm.push_back(r.rms_hand_error_mm);
-    c.rms_thf_error_deg.push_back(r.rms_thf_error_deg);
-    c.v = update.next(c.v, r.e_rad);
-    ++c.next_trial;
+    record_ilc_trial(ctx.reference, update, o, r, c);
     ++done;
-    std::ostringstream norms;
-    norms << "trial,rms_hand_error_mm,rms_thf_error_deg\n";
-    for (std::size_t i = 0; i < c.rms_hand_error_mm.size(); ++i)
-      norms << i + 1 << ',' << fmt(c.rms_hand_error_mm[i]) << ',' << fmt(c.rms_thf_error_deg[i]) << '\n';
-    write_file_atomically((fs::path(o.out_dir) / "norms.csv").string(), norms.str());
-    write_file_atomically(ck_path, to_text(c));
     if (o.stop_requested && o.stop_requested()) break;
   }
   return c;

@@ -55,4 +55,14 @@ std::string fnv1a_digest(const std::string& text);
 // Runs trials until settings.trials; returns the final checkpoint.
 IlcCheckpoint run_ilc(const FreemanContext& ctx, const DiscreteModel& design, const IlcRunOptions& options);
 
+// The two halves of run_ilc, for a driver that runs the trials elsewhere
+// (freeman_runs.h: several runs' trials at once, over threads or MPI ranks).
+// Creates options.out_dir; the checkpoint there (options.resume) or trial 0.
+// Throws BadInput for a checkpoint of another configuration.
+IlcCheckpoint start_ilc(const FreemanContext& ctx, const IlcRunOptions& options);
+// Trial c.next_trial's result r: its CSV (options.write_trials), the update
+// of eq. (22), norms.csv and the checkpoint, all written atomically.
+void record_ilc_trial(const Reference& ref, const IlcUpdate& update, const IlcRunOptions& options,
+                      const TrialResult& r, IlcCheckpoint& c);
+
 }  // namespace fesarm

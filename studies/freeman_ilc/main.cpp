@@ -1,10 +1,13 @@
-// fesarm_freeman CONFIG --out DIR [--set key=value]... [--fresh] [--design-only]
+// fesarm_freeman CONFIG --out DIR [--set key=value]... [--fresh] [--design-only] [--threads N]
 // Freeman et al. ILC of FES reaching in simulation: design models (Fig. 9),
 // convergence criterion (Fig. 10), reference (Fig. 11), and ILC trials on the
 // nonlinear Simbody plant with every design model (Fig. 12-14 data).
 // SIGINT/SIGTERM: the running trial stops at its next sample (the checkpoint
 // of the last finished trial stands), then the program exits with code 130; rerunning the same command resumes (a second
 // signal kills at once; the checkpoints are written atomically either way).
+// The independent ILC runs (design models, ellipse widths) run side by side
+// on --threads threads, and under mpirun / srun over the ranks too
+// (freeman_runs.h, docs/cluster.md); rank 0 alone reads the config and writes.
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -19,6 +22,7 @@
 #include "engine/config_reader.h"
 #include "engine/integrator.h"
 #include "studies/freeman_ilc/freeman_report.h"
+#include "studies/freeman_ilc/freeman_runs.h"
 #include "studies/freeman_ilc/freeman_study.h"
 #include "studies/freeman_ilc/ilc_run.h"
 #include "studies/freeman_ilc/linearisation_check.h"
@@ -30,16 +34,6 @@
 using namespace fesarm;
 
 namespace {
-
-// In every checkpoint digest: a checkpoint of the study's former
-// minimal-coordinate plant (before issue 24) is not resumed on the engine's.
-const char* const kPlantTag = "\nplant engine";
-
-std::string ratio_label(double r) {
-  char b[32];
-  std::snprintf(b, sizeof b, "r%.3g", r);
-  return b;
-}
 
 std::vector<DesignRow> write_design(const FreemanStudy& s, const std::string& out) {
   std::ostringstream d, bode;
@@ -74,7 +68,7 @@ std::vector<DesignRow> write_design(const FreemanStudy& s, const std::string& ou
   }
   write_file_atomically(out + "/design.csv", d.str());
   bode << "f_Hz";
-  for (double r : s.ilc.design_ratios) bode << ",mag_dB_" << ratio_label(r) << ",phase_deg_" << ratio_label(r);
+  for (double r : s.ilc.design_ratios) bode << ",mag_dB_" << design_ratio_label(r) << ",phase_deg_" << design_ratio_label(r);
   bode << '\n';
   for (int i = 0; i <= 400; ++i) {
     const double f = 0.01 * std::pow(1000.0, i / 400.0);
@@ -104,53 +98,6 @@ std::vector<DesignRow> write_design(const FreemanStudy& s, const std::string& ou
   return rows;
 }
 
-// The matched model with other ellipse half-widths (issue 20): trial errors
-// into out/ellipse_w<width>/ and ellipse_sensitivity.csv. Checkpointed like
-// the main runs; returns false if a stop was requested.
-bool run_ellipse_sensitivity(const FreemanStudy& s, const std::string& out, bool fresh,
-                             std::vector<EllipseSensitivityRow>& rows) {
-  if (s.ellipse_sensitivity.trials == 0) return true;
-  std::ostringstream csv;
-  csv.precision(8);
-  csv << "semi_minor_m";
-  for (int k = 1; k <= s.ellipse_sensitivity.trials; ++k) csv << ",trial_" << k << "_mm";
-  csv << '\n';
-  for (double w : s.ellipse_sensitivity.semi_minor_m) {
-    FreemanStudy sw = s;
-    sw.reference.semi_minor_m = w;
-    sw.ilc.trials = s.ellipse_sensitivity.trials;
-    sw.ilc.design_ratios = {s.matched_ratio_s()};
-    const FreemanContext ctx(sw);
-    const DiscreteModel dm = discretise_zoh(design_closed_loop(sw.design, s.matched_ratio_s()), sw.ilc.sample_time_s);
-    char label[48];
-    std::snprintf(label, sizeof label, "/ellipse_w%.4g", w);
-    IlcRunOptions o;
-    o.out_dir = out + label;
-    o.resume = !fresh;
-    o.write_trials = false;
-    FreemanStudy sd = sw;  // the digest ignores the trial count (a finished sweep can be extended)
-    sd.ilc.trials = 0;
-    sd.ellipse_sensitivity = {};
-    std::ostringstream t;
-    t << effective_config(sd);
-    o.config_digest = fnv1a_digest(t.str() + kPlantTag + "\nellipse sensitivity");
-    o.stop_requested = stop_signal_received;
-    if (fresh && std::filesystem::exists(o.out_dir + "/checkpoint.txt"))
-      std::filesystem::remove(o.out_dir + "/checkpoint.txt");
-    const IlcCheckpoint c = run_ilc(ctx, dm, o);
-    if (c.next_trial < s.ellipse_sensitivity.trials) return false;
-    rows.push_back({w, c.rms_hand_error_mm});
-    csv << w;
-    for (double e : c.rms_hand_error_mm) csv << ',' << e;
-    csv << '\n';
-    std::cout << "ellipse half-width " << w << " m: error norm (mm)";
-    for (double e : c.rms_hand_error_mm) std::printf(" %.2f", e);
-    std::cout << std::endl;
-  }
-  write_file_atomically(out + "/ellipse_sensitivity.csv", csv.str());
-  return true;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -158,34 +105,38 @@ int main(int argc, char** argv) {
   std::string config_path, out_dir;
   std::vector<std::string> sets;
   bool fresh = false, design_only = false;
+  int threads = 1;
   app.add_option("config", config_path, "TOML config (e.g. configs/freeman_ilc.toml)")->required();
   app.add_option("--out", out_dir, "output directory")->required();
   app.add_option("--set", sets, "override: section.key=value (TOML value)");
   app.add_flag("--fresh", fresh, "ignore existing checkpoints");
   app.add_flag("--design-only", design_only, "design models, criterion and reference only");
+  app.add_option("--threads", threads, "threads per process running independent ILC runs' trials (default 1)")
+      ->check(CLI::Range(1, 256));
   return run_command_line("fesarm_freeman", app, argc, argv, [&]() -> int {
-    require_one_process("fesarm_freeman");
+    const std::unique_ptr<ProcessGroup> group = start_process_group();
+    if (!group->is_root()) {
+      // Another rank: the config as rank 0 read it, then trials until rank 0
+      // is done. SIGINT/SIGTERM (mpirun forwards them) stop the running
+      // trials; rank 0 then checkpoints the finished ones and releases us.
+      install_stop_signal_handlers();
+      const std::optional<std::string> text = group->broadcast(std::string());
+      if (!text) return kExitBadInput;  // rank 0 failed first and says why
+      const FreemanStudy s = read_freeman_study(Config::from_string(*text, config_path, sets));
+      group->serve(freeman_trial_job(std::make_shared<const std::vector<FreemanRun>>(freeman_runs(s)),
+                                     stop_signal_received),
+                   threads);
+      return kExitSuccess;
+    }
     OutputDirectory out(out_dir, {"summary.csv", "report.md"});  // locked; stale results gone before validation
     const Config config = Config::from_file(config_path, sets);
     const FreemanStudy s = read_freeman_study(config);
-    namespace fs = std::filesystem;
     out.create();
-    std::string config_text;
+    group->broadcast(read_file(config_path));
     {
       std::ostringstream t;
       t << "# effective configuration of fesarm_freeman (every default filled in)\n" << effective_config(s) << '\n';
-      config_text = t.str();
-      write_file_atomically(out_dir + "/effective_config.toml", config_text);
-    }
-    // The checkpoint digest ignores ilc.trials, so a finished run can be extended.
-    std::string digest_text;
-    {
-      FreemanStudy s0 = s;
-      s0.ilc.trials = 0;
-      s0.ellipse_sensitivity = {};  // the sweep has its own digests
-      std::ostringstream t;
-      t << "# effective configuration of fesarm_freeman (every default filled in)\n" << effective_config(s0) << '\n';
-      digest_text = t.str() + kPlantTag;
+      write_file_atomically(out_dir + "/effective_config.toml", t.str());
     }
     FreemanResults results;
     results.design = write_design(s, out_dir);
@@ -208,45 +159,59 @@ int main(int argc, char** argv) {
                           linearisation_csv(linearisation_check(ctx, reference_tracking_w(ctx))));
     if (design_only) return 0;
     install_stop_signal_handlers();
+    const auto runs = std::make_shared<const std::vector<FreemanRun>>(freeman_runs(s));
+    const std::unique_ptr<BatchEvaluator> trials =
+        group->evaluator(freeman_trial_job(runs, stop_signal_received), threads);
+    const FreemanRunsOutcome done = run_freeman_runs(*runs, out_dir, fresh, *trials, stop_signal_received);
+    if (!done.finished) {
+      for (std::size_t i = 0; i < runs->size(); ++i)
+        std::fprintf(stderr, "fesarm_freeman: interrupted: %s at trial %d of %d\n", (*runs)[i].folder.c_str(),
+                     done.runs[i].next_trial, (*runs)[i].trials());
+      std::fprintf(stderr, "fesarm_freeman: checkpoints written; re-run the same command to resume\n");
+      return kExitInterrupted;
+    }
     std::ostringstream summary;
     summary << "design_ratio_s,bandwidth_Hz";
     for (int k = 1; k <= s.ilc.trials; ++k) summary << ",trial_" << k << "_mm";
     summary << '\n';
-    for (double r : s.ilc.design_ratios) {
-      const ClosedLoopModel m = design_closed_loop(s.design, r);
-      const DiscreteModel dm = discretise_zoh(m, s.ilc.sample_time_s);
-      IlcRunOptions o;
-      o.out_dir = out_dir + "/model_" + ratio_label(r);
-      o.resume = !fresh;
-      o.config_digest = fnv1a_digest(digest_text + "\ndesign_ratio " + ratio_label(r));
-      o.stop_requested = stop_signal_received;
-      if (fresh && fs::exists(o.out_dir + "/checkpoint.txt")) fs::remove(o.out_dir + "/checkpoint.txt");
-      const IlcCheckpoint c = run_ilc(ctx, dm, o);
-      if (c.next_trial < s.ilc.trials) {
-        std::fprintf(stderr, "fesarm_freeman: interrupted after trial %d of design %s: checkpoint written; "
-                     "re-run the same command to resume\n", c.next_trial, ratio_label(r).c_str());
-        return kExitInterrupted;
+    std::ostringstream ellipse;
+    ellipse.precision(8);
+    ellipse << "semi_minor_m";
+    for (int k = 1; k <= s.ellipse_sensitivity.trials; ++k) ellipse << ",trial_" << k << "_mm";
+    ellipse << '\n';
+    for (std::size_t i = 0; i < runs->size(); ++i) {
+      const FreemanRun& run = (*runs)[i];
+      const IlcCheckpoint& c = done.runs[i];
+      if (run.kind == FreemanRun::Kind::design_model) {
+        const double bandwidth_Hz = design_closed_loop(s.design, run.value).bandwidth_Hz;
+        results.runs.push_back({run.value, c.rms_hand_error_mm});
+        summary << run.value << ',' << bandwidth_Hz;
+        for (double e : c.rms_hand_error_mm) summary << ',' << e;
+        summary << '\n';
+        std::cout << "design " << design_ratio_label(run.value) << " (bandwidth " << bandwidth_Hz
+                  << " Hz): error norm (mm)";
+      } else {
+        results.ellipse.push_back({run.value, c.rms_hand_error_mm});
+        ellipse << run.value;
+        for (double e : c.rms_hand_error_mm) ellipse << ',' << e;
+        ellipse << '\n';
+        std::cout << "ellipse half-width " << run.value << " m: error norm (mm)";
       }
-      results.runs.push_back({r, c.rms_hand_error_mm});
-      summary << r << ',' << m.bandwidth_Hz;
-      for (double e : c.rms_hand_error_mm) summary << ',' << e;
-      summary << '\n';
-      std::cout << "design " << ratio_label(r) << " (bandwidth " << m.bandwidth_Hz << " Hz): error norm (mm)";
       for (double e : c.rms_hand_error_mm) std::printf(" %.2f", e);
       std::cout << std::endl;
     }
     write_file_atomically(out_dir + "/summary.csv", summary.str());
-    if (!run_ellipse_sensitivity(s, out_dir, fresh, results.ellipse)) {
-      std::fprintf(stderr, "fesarm_freeman: interrupted in the ellipse sensitivity runs: checkpoint written; "
-                   "re-run the same command to resume\n");
-      return kExitInterrupted;
-    }
+    if (s.ellipse_sensitivity.trials > 0) write_file_atomically(out_dir + "/ellipse_sensitivity.csv", ellipse.str());
     // the command as given, the output directory named as such (so that a
-    // resumed run into another directory writes the same report)
+    // resumed run into another directory writes the same report), without
+    // --threads (the results do not depend on it)
     std::string command = "fesarm_freeman";
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
-      if (a == "--out" && i + 1 < argc) {
+      if (a == "--threads" && i + 1 < argc) {
+        ++i;
+      } else if (a.rfind("--threads=", 0) == 0) {
+      } else if (a == "--out" && i + 1 < argc) {
         command += " --out <this directory>";
         ++i;
       } else {

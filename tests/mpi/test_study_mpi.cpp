@@ -21,11 +21,19 @@
 
 #include "engine/atomic_file.h"
 #include "optimisation/process_group.h"
+#include "tests/mpi/mpi_test_support.h"
 #include "tests/support/cli_process.h"
 
 namespace fs = std::filesystem;
 
 namespace {
+
+using fesarm::test::have_mpi;
+using fesarm::test::mpirun;
+using fesarm::test::rank_pid;
+using fesarm::test::start;
+using fesarm::test::wait_for_file;
+using fesarm::test::wait_with_timeout;
 
 // Short movements, a few SA temperatures, a 2-generation CMA-ES, 2 tasks of
 // Table 4's robustness test (one arm per task): about 0.3 s of CPU.
@@ -58,19 +66,6 @@ plot = false
 const char* const kOutputs[] = {"table3.csv", "table4.csv", "table4_trials.csv", "gains.csv", "seed_agreement.csv",
                                 "p_only_timeseries.csv", "fig4_timeseries.csv"};
 
-bool have_mpi() {
-  if (fesarm::built_with_mpi() && std::string(FESARM_MPIEXEC).size()) return true;
-  WARN("fesarm was built without MPI (FESARM_WITH_MPI=OFF): MPI test skipped");
-  return false;
-}
-
-std::string mpirun(int ranks) {
-  // --mca btl_vader_single_copy_mechanism none: containers often forbid
-  // the cross-process memory access of the default.
-  return std::string(FESARM_MPIEXEC) + " --oversubscribe --allow-run-as-root --mca btl_vader_single_copy_mechanism none -np " +
-         std::to_string(ranks) + " ";
-}
-
 struct Run {
   int ranks = 1, threads = 1, speculation = 1;
   std::string extra = "";  // more --set options
@@ -102,62 +97,6 @@ void require_same_outputs(const std::string& a, const std::string& b) {
     REQUIRE(fs::exists(b + "/" + f));
     CHECK(fesarm::read_file(a + "/" + f) == fesarm::read_file(b + "/" + f));
   }
-}
-
-// Starts `shell_command` in its own process group; its pid (= group id).
-pid_t start(const std::string& shell_command) {
-  std::fflush(nullptr);
-  const pid_t pid = ::fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) {
-    ::setpgid(0, 0);
-    ::execl("/bin/sh", "sh", "-c", ("exec " + shell_command).c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  ::setpgid(pid, pid);
-  return pid;
-}
-
-bool wait_for_file(const std::string& path, double timeout_s) {
-  const auto t0 = std::chrono::steady_clock::now();
-  while (!fs::exists(path)) {
-    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > timeout_s) return false;
-    ::usleep(20000);
-  }
-  return true;
-}
-
-// The wait status of `pid` if it exits within timeout_s, else -1 (and it is killed).
-int wait_with_timeout(pid_t pid, double timeout_s) {
-  const auto t0 = std::chrono::steady_clock::now();
-  int status = 0;
-  while (::waitpid(pid, &status, WNOHANG) == 0) {
-    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > timeout_s) {
-      ::kill(-pid, SIGKILL);
-      ::waitpid(pid, &status, 0);
-      return -1;
-    }
-    ::usleep(20000);
-  }
-  return status;
-}
-
-// The pid of MPI rank `rank` among the children of `parent` (mpirun), 0 if none.
-pid_t rank_pid(pid_t parent, int rank) {
-  const std::string want = "OMPI_COMM_WORLD_RANK=" + std::to_string(rank);
-  for (const auto& e : fs::directory_iterator("/proc")) {
-    const std::string name = e.path().filename().string();
-    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
-    std::ifstream stat(e.path() / "stat");
-    std::string pid, comm, state;
-    long ppid = 0;
-    if (!(stat >> pid >> comm >> state >> ppid) || ppid != parent) continue;
-    std::ifstream env(e.path() / "environ", std::ios::binary);
-    std::string var;
-    while (std::getline(env, var, '\0'))
-      if (var == want) return static_cast<pid_t>(std::stol(name));
-  }
-  return 0;
 }
 
 }  // namespace

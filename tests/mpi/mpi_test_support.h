@@ -1,0 +1,89 @@
+#pragma once
+// Helpers of the MPI tests (tests/mpi): mpirun's command line, starting a
+// job in its own process group, waiting with a timeout, finding a rank's pid.
+#include <catch2/catch.hpp>
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "optimisation/process_group.h"
+
+namespace fesarm::test {
+
+inline bool have_mpi() {
+  if (fesarm::built_with_mpi() && std::string(FESARM_MPIEXEC).size()) return true;
+  WARN("fesarm was built without MPI (FESARM_WITH_MPI=OFF): MPI test skipped");
+  return false;
+}
+
+inline std::string mpirun(int ranks) {
+  // --mca btl_vader_single_copy_mechanism none: containers often forbid
+  // the cross-process memory access of the default.
+  return std::string(FESARM_MPIEXEC) + " --oversubscribe --allow-run-as-root --mca btl_vader_single_copy_mechanism none -np " +
+         std::to_string(ranks) + " ";
+}
+
+// Starts `shell_command` in its own process group; its pid (= group id).
+inline pid_t start(const std::string& shell_command) {
+  std::fflush(nullptr);
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    ::setpgid(0, 0);
+    ::execl("/bin/sh", "sh", "-c", ("exec " + shell_command).c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ::setpgid(pid, pid);
+  return pid;
+}
+
+inline bool wait_for_file(const std::string& path, double timeout_s) {
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!std::filesystem::exists(path)) {
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > timeout_s) return false;
+    ::usleep(20000);
+  }
+  return true;
+}
+
+// The wait status of `pid` if it exits within timeout_s, else -1 (and it is killed).
+inline int wait_with_timeout(pid_t pid, double timeout_s) {
+  const auto t0 = std::chrono::steady_clock::now();
+  int status = 0;
+  while (::waitpid(pid, &status, WNOHANG) == 0) {
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > timeout_s) {
+      ::kill(-pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+      return -1;
+    }
+    ::usleep(20000);
+  }
+  return status;
+}
+
+// The pid of MPI rank `rank` among the children of `parent` (mpirun), 0 if none.
+inline pid_t rank_pid(pid_t parent, int rank) {
+  const std::string want = "OMPI_COMM_WORLD_RANK=" + std::to_string(rank);
+  for (const auto& e : std::filesystem::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream stat(e.path() / "stat");
+    std::string pid, comm, state;
+    long ppid = 0;
+    if (!(stat >> pid >> comm >> state >> ppid) || ppid != parent) continue;
+    std::ifstream env(e.path() / "environ", std::ios::binary);
+    std::string var;
+    while (std::getline(env, var, '\0'))
+      if (var == want) return static_cast<pid_t>(std::stol(name));
+  }
+  return 0;
+}
+
+}  // namespace fesarm::test
