@@ -1,6 +1,6 @@
 # The command-line front matter shared by every executable: output directory
 # (lock, stale results), exit codes, CLI11 and exception mapping.
-add_library(fesarm_cli STATIC command_line.cpp output_directory.cpp stop_signal.cpp)
+add_library(fesarm_cli STATIC command_line.cpp output_directory.cpp stop_signal.cpp shard_option.cpp)
 target_include_directories(fesarm_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fesarm_cli PUBLIC fesarm::engine CLI11::CLI11)
 add_library(fesarm::cli ALIAS fesarm_cli)

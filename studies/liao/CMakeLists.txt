@@ -8,10 +8,11 @@ add_library(fesarm_liao_lib STATIC
   liao_nullspace.cpp
   liao_controllers.cpp
   liao_study.cpp
-  liao_map_message.cpp)
+  liao_map_message.cpp
+  liao_map_shard.cpp)
 target_include_directories(fesarm_liao_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(fesarm_liao_lib PRIVATE FESARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(fesarm_liao_lib PUBLIC fesarm::optimisation fesarm::holzbaur2005 fesarm::engine PkgConfig::IPOPT)
+target_link_libraries(fesarm_liao_lib PUBLIC fesarm::cli fesarm::optimisation fesarm::holzbaur2005 fesarm::engine PkgConfig::IPOPT)
 add_library(fesarm::liao ALIAS fesarm_liao_lib)
 
 add_executable(fesarm_liao main.cpp)

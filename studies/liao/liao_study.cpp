@@ -1,6 +1,7 @@
 #include "studies/liao/liao_study.h"
 
 #include "studies/liao/liao_map_message.h"
+#include "studies/liao/liao_map_shard.h"
 
 #include <algorithm>
 #include <chrono>
@@ -368,20 +369,15 @@ LiaoStudyResult run_liao_study(const LiaoStudyConfig& cfg, const std::string& ou
     write_file_atomically(out + "/scan_q2.csv", sc.str());
   }
   if (cfg.map.enabled) {
-    std::vector<std::pair<Eigen::Vector3d, double>> pts;
-    for (double x : cfg.map.lateral_m)
-      for (double y : cfg.map.anterior_m)
-        for (double z : cfg.map.vertical_m)
-          for (double fN : cfg.map.force_N) pts.emplace_back(Eigen::Vector3d(x, y, z), fN);
-    r.map.resize(pts.size());
+    const std::vector<JobInput> in = liao_map_inputs(cfg);
+    r.map.resize(in.size());
     if (map_points) {
-      std::vector<JobInput> in;
-      for (const auto& [p, fN] : pts) in.push_back({p(0), p(1), p(2), fN});
       const std::vector<JobOutput> out_points = map_points->map(in);
-      for (std::size_t i = 0; i < pts.size(); ++i) r.map[i] = decode_liao_map_point(out_points[i]);
+      for (std::size_t i = 0; i < in.size(); ++i) r.map[i] = decode_liao_map_point(out_points[i]);
     } else {
-      parallel_for(pts.size(), cfg.map.threads,
-                   [&](std::size_t i) { r.map[i] = liao_map_point(cfg, pts[i].first, pts[i].second); });
+      parallel_for(in.size(), cfg.map.threads, [&](std::size_t i) {
+        r.map[i] = liao_map_point(cfg, Eigen::Vector3d(in[i][0], in[i][1], in[i][2]), in[i][3]);
+      });
     }
     std::ostringstream m;
     m.precision(8);

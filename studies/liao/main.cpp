@@ -1,7 +1,10 @@
-// fesarm_liao CONFIG --out DIR [--set key=value]...
+// fesarm_liao CONFIG --out DIR [--set key=value]... [--shard I/N | --merge DIR...]
 // Liao et al. stability-constrained FES force control ("pushing with a
 // stick") on the Holzbaur arm: baseline and proposed controllers, K_sum
 // eigenvalues and projections, optional stability map, figures.
+// --shard I/N: only the map points i % N == I into DIR (a job array's task);
+// --merge DIR...: the whole study with the map taken from those shards
+// (liao_map_shard.h, docs/cluster.md).
 #include <CLI/CLI.hpp>
 
 #include <cmath>
@@ -14,7 +17,9 @@
 #include "studies/command_line.h"
 #include "studies/exit_codes.h"
 #include "studies/output_directory.h"
+#include "engine/bad_input.h"
 #include "studies/liao/liao_map_message.h"
+#include "studies/liao/liao_map_shard.h"
 #include "studies/liao/liao_study.h"
 
 namespace {
@@ -42,10 +47,17 @@ int main(int argc, char** argv) {
   app.add_option("config", config_path, "TOML config")->required();
   app.add_option("--out", out_dir, "output directory")->required();
   app.add_option("--set", sets, "override key=value (TOML value)");
+  std::string shard_text;
+  std::vector<std::string> merge_dirs;
+  app.add_option("--shard", shard_text, "I/N: only the stability-map points i with i % N == I, then stop (job arrays)");
+  app.add_option("--merge", merge_dirs, "shard output folders whose map points this run takes");
   return fesarm::run_command_line("fesarm_liao", app, argc, argv, [&]() -> int {
     // Under mpirun / srun the stability map's points are spread over the
     // ranks (docs/cluster.md); rank 0 does everything else and alone writes.
     const std::unique_ptr<fesarm::ProcessGroup> group = fesarm::start_process_group();
+    if (!shard_text.empty() && !merge_dirs.empty())
+      throw fesarm::BadInput("--shard and --merge: give one of them (a shard's task, or the merge after all shards)");
+    const fesarm::ShardOption shard = shard_text.empty() ? fesarm::ShardOption{} : fesarm::parse_shard_option(shard_text);
     if (!group->is_root()) {
       const std::optional<std::string> text = group->broadcast(std::string());
       if (!text) return fesarm::kExitBadInput;  // rank 0 failed first and says why
@@ -54,18 +66,39 @@ int main(int argc, char** argv) {
       group->serve(fesarm::liao_map_job(cfg), cfg.map.threads);
       return fesarm::kExitSuccess;
     }
+    if (!shard_text.empty()) {  // a job array's task: this shard's map points only
+      fesarm::OutputDirectory out(out_dir, {"map_shard.txt", "shard_done.txt", "problem.toml"});
+      const fesarm::Config config = fesarm::Config::from_file(config_path, sets);
+      const fesarm::LiaoStudyConfig cfg = fesarm::read_liao_study_config(config);
+      if (!cfg.map.enabled)
+        throw fesarm::BadInput("--shard " + shard_text + ": the config has no stability map to split (map.enabled = false)");
+      out.create();
+      group->broadcast(fesarm::read_file(config_path));
+      const auto map_points = group->evaluator(fesarm::liao_map_job(cfg), cfg.map.threads);
+      const std::size_t n = fesarm::run_liao_map_shard(cfg, shard, *map_points, out_dir,
+                                                       fesarm::liao_map_problem_text(config));
+      std::printf("shard %d/%d: %zu of %zu map points in %s/map_shard.txt\n", shard.index, shard.count, n,
+                  fesarm::liao_map_inputs(cfg).size(), out_dir.c_str());
+      return fesarm::kExitSuccess;
+    }
     fesarm::OutputDirectory out(out_dir, {"summary.toml", "command.txt", "effective_config.toml", "solutions.csv",
                                           "activations.csv", "eigen.csv", "nullspace.csv", "proposed_starts.csv",
                                           "scan_q2.csv", "map.csv"});
     const fesarm::Config config = fesarm::Config::from_file(config_path, sets);
     const fesarm::LiaoStudyConfig cfg = fesarm::read_liao_study_config(config);
+    std::unique_ptr<fesarm::BatchEvaluator> merged;
+    if (!merge_dirs.empty()) {
+      if (!cfg.map.enabled) throw fesarm::BadInput("--merge: the config has no stability map (map.enabled = false)");
+      merged = fesarm::merged_liao_map(cfg, merge_dirs, fesarm::liao_map_problem_text(config));
+    }
     out.create();
     group->broadcast(fesarm::read_file(config_path));
     const auto map_points = group->evaluator(fesarm::liao_map_job(cfg), cfg.map.threads);
-    const fesarm::LiaoStudyResult r =
-        fesarm::run_liao_study(cfg, out_dir, group->size() > 1 ? map_points.get() : nullptr);
+    fesarm::BatchEvaluator* const map_source = merged ? merged.get() : group->size() > 1 ? map_points.get() : nullptr;
+    const fesarm::LiaoStudyResult r = fesarm::run_liao_study(cfg, out_dir, map_source);
     std::string cmd = "fesarm_liao " + config_path + " --out " + out_dir;
     for (const auto& s : sets) cmd += " --set " + s;
+    for (const auto& d : merge_dirs) cmd += " --merge " + d;
     fesarm::write_file_atomically(out_dir + "/command.txt", cmd + "\n");
     std::ostringstream eff;
     eff << config.table() << "\n";
