@@ -96,31 +96,35 @@ Job freeman_trial_job(std::shared_ptr<const std::vector<FreemanRun>> runs, std::
 }
 
 FreemanRunsOutcome run_freeman_runs(const std::vector<FreemanRun>& runs, const std::string& out_dir, bool fresh,
-                                    BatchEvaluator& trials, const std::function<bool()>& stop_requested) {
+                                    BatchEvaluator& trials, const std::function<bool()>& stop_requested,
+                                    std::vector<std::size_t> which) {
   namespace fs = std::filesystem;
+  if (which.empty())
+    for (std::size_t i = 0; i < runs.size(); ++i) which.push_back(i);
   FreemanRunsOutcome out;
-  std::vector<IlcRunOptions> options(runs.size());
+  std::vector<IlcRunOptions> options(which.size());
   std::vector<std::unique_ptr<IlcUpdate>> updates;
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    IlcRunOptions& o = options[i];
-    o.out_dir = (fs::path(out_dir) / runs[i].folder).string();
+  for (std::size_t k = 0; k < which.size(); ++k) {
+    const FreemanRun& run = runs.at(which[k]);
+    IlcRunOptions& o = options[k];
+    o.out_dir = (fs::path(out_dir) / run.folder).string();
     o.resume = !fresh;
-    o.write_trials = runs[i].write_trials;
-    o.config_digest = runs[i].config_digest;
+    o.write_trials = run.write_trials;
+    o.config_digest = run.config_digest;
     if (fresh && fs::exists(o.out_dir + "/checkpoint.txt")) fs::remove(o.out_dir + "/checkpoint.txt");
-    out.runs.push_back(start_ilc(*runs[i].ctx, o));
-    updates.push_back(std::make_unique<IlcUpdate>(runs[i].design, runs[i].study->ilc, runs[i].ctx->reference.N));
+    out.runs.push_back(start_ilc(*run.ctx, o));
+    updates.push_back(std::make_unique<IlcUpdate>(run.design, run.study->ilc, run.ctx->reference.N));
   }
   while (true) {
-    std::vector<std::size_t> owner;
+    std::vector<std::size_t> owner;  // index into which
     std::vector<JobInput> inputs;
-    for (std::size_t i = 0; i < runs.size(); ++i) {
-      const IlcCheckpoint& c = out.runs[i];
-      if (c.next_trial >= runs[i].trials()) continue;
-      JobInput in{static_cast<double>(i), static_cast<double>(c.next_trial)};
+    for (std::size_t k = 0; k < which.size(); ++k) {
+      const IlcCheckpoint& c = out.runs[k];
+      if (c.next_trial >= runs[which[k]].trials()) continue;
+      JobInput in{static_cast<double>(which[k]), static_cast<double>(c.next_trial)};
       in.insert(in.end(), c.v.data(), c.v.data() + c.v.size());
       inputs.push_back(std::move(in));
-      owner.push_back(i);
+      owner.push_back(k);
     }
     if (inputs.empty()) break;
     const std::vector<JobOutput> results = trials.map(inputs);
@@ -130,9 +134,10 @@ FreemanRunsOutcome run_freeman_runs(const std::vector<FreemanRun>& runs, const s
         stopped = true;
         continue;
       }
-      const std::size_t i = owner[j];
-      record_ilc_trial(runs[i].ctx->reference, *updates[i], options[i],
-                       decode_trial_result(results[j], runs[i].ctx->reference.N), out.runs[i]);
+      const std::size_t k = owner[j];
+      const FreemanRun& run = runs[which[k]];
+      record_ilc_trial(run.ctx->reference, *updates[k], options[k],
+                       decode_trial_result(results[j], run.ctx->reference.N), out.runs[k]);
     }
     if (stopped || (stop_requested && stop_requested())) return out;
   }

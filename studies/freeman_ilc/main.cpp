@@ -18,6 +18,7 @@
 #include <sstream>
 
 #include "engine/atomic_file.h"
+#include "engine/bad_input.h"
 #include "optimisation/process_group.h"
 #include "engine/config_reader.h"
 #include "engine/integrator.h"
@@ -29,6 +30,7 @@
 #include "studies/command_line.h"
 #include "studies/exit_codes.h"
 #include "studies/output_directory.h"
+#include "studies/shard_option.h"
 #include "studies/stop_signal.h"
 
 using namespace fesarm;
@@ -98,6 +100,26 @@ std::vector<DesignRow> write_design(const FreemanStudy& s, const std::string& ou
   return rows;
 }
 
+// --merge: every shard's run folders (checkpoints, norms, trial CSVs) into
+// out_dir, after checking each shard; then every run must be there.
+void merge_freeman_shards(const std::vector<std::string>& dirs, const std::string& problem_text,
+                          const std::vector<FreemanRun>& runs, const std::string& out_dir) {
+  namespace fs = std::filesystem;
+  for (const std::string& d : dirs) check_shard_folder(d, problem_text, "fesarm_freeman");
+  for (const FreemanRun& run : runs) {
+    std::string from;
+    for (const std::string& d : dirs)
+      if (fs::exists(fs::path(d) / run.folder / "checkpoint.txt")) {
+        if (!from.empty())
+          throw BadInput("--merge '" + d + "': run " + run.folder + " is also in '" + from + "' (a shard given twice?)");
+        from = d;
+      }
+    if (from.empty()) throw BadInput("--merge: run " + run.folder + " is in none of the shards (a shard missing?)");
+    fs::copy(fs::path(from) / run.folder, fs::path(out_dir) / run.folder,
+             fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -113,7 +135,15 @@ int main(int argc, char** argv) {
   app.add_flag("--design-only", design_only, "design models, criterion and reference only");
   app.add_option("--threads", threads, "threads per process running independent ILC runs' trials (default 1)")
       ->check(CLI::Range(1, 256));
+  std::string shard_text;
+  std::vector<std::string> merge_dirs;
+  app.add_option("--shard", shard_text, "I/N: only the ILC runs i with i % N == I, then stop (job arrays)");
+  app.add_option("--merge", merge_dirs, "shard output folders whose finished ILC runs this run takes");
   return run_command_line("fesarm_freeman", app, argc, argv, [&]() -> int {
+    if (!shard_text.empty() && !merge_dirs.empty())
+      throw BadInput("--shard and --merge: give one of them (a shard's task, or the merge after all shards)");
+    if (fresh && !merge_dirs.empty()) throw BadInput("--merge with --fresh: the merge takes the shards' checkpoints");
+    const ShardOption shard = shard_text.empty() ? ShardOption{} : parse_shard_option(shard_text);
     const std::unique_ptr<ProcessGroup> group = start_process_group();
     if (!group->is_root()) {
       // Another rank: the config as rank 0 read it, then trials until rank 0
@@ -128,15 +158,17 @@ int main(int argc, char** argv) {
                    threads);
       return kExitSuccess;
     }
-    OutputDirectory out(out_dir, {"summary.csv", "report.md"});  // locked; stale results gone before validation
+    OutputDirectory out(out_dir, {"summary.csv", "report.md", "shard_done.txt"});  // locked; stale results gone before validation
     const Config config = Config::from_file(config_path, sets);
     const FreemanStudy s = read_freeman_study(config);
     out.create();
     group->broadcast(read_file(config_path));
+    std::string problem_text;  // what the results depend on; a shard and its merge must agree
     {
       std::ostringstream t;
       t << "# effective configuration of fesarm_freeman (every default filled in)\n" << effective_config(s) << '\n';
-      write_file_atomically(out_dir + "/effective_config.toml", t.str());
+      problem_text = t.str();
+      write_file_atomically(out_dir + "/effective_config.toml", problem_text);
     }
     FreemanResults results;
     results.design = write_design(s, out_dir);
@@ -160,15 +192,25 @@ int main(int argc, char** argv) {
     if (design_only) return 0;
     install_stop_signal_handlers();
     const auto runs = std::make_shared<const std::vector<FreemanRun>>(freeman_runs(s));
+    std::vector<std::size_t> which;  // the runs of this command: all, or this shard's
+    for (std::size_t i = 0; i < runs->size(); ++i)
+      if (shard.takes(i)) which.push_back(i);
+    if (!merge_dirs.empty()) merge_freeman_shards(merge_dirs, problem_text, *runs, out_dir);
     const std::unique_ptr<BatchEvaluator> trials =
         group->evaluator(freeman_trial_job(runs, stop_signal_received), threads);
-    const FreemanRunsOutcome done = run_freeman_runs(*runs, out_dir, fresh, *trials, stop_signal_received);
+    const FreemanRunsOutcome done = run_freeman_runs(*runs, out_dir, fresh, *trials, stop_signal_received, which);
     if (!done.finished) {
-      for (std::size_t i = 0; i < runs->size(); ++i)
-        std::fprintf(stderr, "fesarm_freeman: interrupted: %s at trial %d of %d\n", (*runs)[i].folder.c_str(),
-                     done.runs[i].next_trial, (*runs)[i].trials());
+      for (std::size_t k = 0; k < which.size(); ++k)
+        std::fprintf(stderr, "fesarm_freeman: interrupted: %s at trial %d of %d\n", (*runs)[which[k]].folder.c_str(),
+                     done.runs[k].next_trial, (*runs)[which[k]].trials());
       std::fprintf(stderr, "fesarm_freeman: checkpoints written; re-run the same command to resume\n");
       return kExitInterrupted;
+    }
+    if (!shard_text.empty()) {
+      mark_shard_done(out_dir, problem_text, shard);
+      std::printf("shard %d/%d: %zu of %zu ILC runs finished in %s\n", shard.index, shard.count, which.size(),
+                  runs->size(), out_dir.c_str());
+      return kExitSuccess;
     }
     std::ostringstream summary;
     summary << "design_ratio_s,bandwidth_Hz";
@@ -204,13 +246,15 @@ int main(int argc, char** argv) {
     if (s.ellipse_sensitivity.trials > 0) write_file_atomically(out_dir + "/ellipse_sensitivity.csv", ellipse.str());
     // the command as given, the output directory named as such (so that a
     // resumed run into another directory writes the same report), without
-    // --threads (the results do not depend on it)
+    // --threads and --merge (the results do not depend on them)
     std::string command = "fesarm_freeman";
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
       if (a == "--threads" && i + 1 < argc) {
         ++i;
-      } else if (a.rfind("--threads=", 0) == 0) {
+      } else if (a == "--merge") {  // nor where the runs were computed
+        while (i + 1 < argc && std::string(argv[i + 1]).rfind("-", 0) != 0) ++i;
+      } else if (a.rfind("--threads=", 0) == 0 || a.rfind("--merge=", 0) == 0) {
       } else if (a == "--out" && i + 1 < argc) {
         command += " --out <this directory>";
         ++i;

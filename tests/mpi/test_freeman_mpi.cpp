@@ -184,3 +184,28 @@ TEST_CASE("MPI: fesarm_freeman killed as a whole, or losing a rank, resumes on a
   }
   fs::remove_all(dir);
 }
+
+TEST_CASE("job arrays: fesarm_freeman --shard I/N parts merged with --merge give the files of a single run",
+          "[mpi][shard][freeman]") {
+  const std::string dir = make_temp_dir("fesarm_freeman_shard");
+  std::ofstream(dir + "/study.toml") << kStudy;
+  REQUIRE(run(dir, dir + "/single", 1, 1) == 0);
+  // 4 runs in 3 shards (one of them on 2 ranks, if MPI is there)
+  REQUIRE(run(dir, dir + "/s0", 1, 2, " --shard 0/3") == 0);
+  CHECK_FALSE(fs::exists(dir + "/s0/summary.csv"));  // a shard runs its ILC runs only
+  CHECK(fs::exists(dir + "/s0/model_r0.07/checkpoint.txt"));
+  CHECK_FALSE(fs::exists(dir + "/s0/model_r0.4"));
+  REQUIRE(run(dir, dir + "/s1", have_mpi() ? 2 : 1, 1, " --shard 1/3") == 0);
+  REQUIRE(run(dir, dir + "/s2", 1, 1, " --shard 2/3") == 0);
+  const std::string shards = " --merge " + dir + "/s0 " + dir + "/s1 " + dir + "/s2";
+  REQUIRE(run(dir, dir + "/merged", 1, 1, shards) == 0);
+  require_same_files(dir + "/single", dir + "/merged");
+  // refused (exit 2, naming the problem): a shard missing, another config, a bad --shard
+  CHECK(run(dir, dir + "/x", 1, 1, " --merge " + dir + "/s0 " + dir + "/s1") == 2);
+  CHECK_THAT(fesarm::read_file(dir + "/x.log"), Catch::Contains("ellipse_w0.03 is in none of the shards"));
+  CHECK(run(dir, dir + "/y", 1, 1, shards + " --set ilc.trials=4") == 2);
+  CHECK_THAT(fesarm::read_file(dir + "/y.log"), Catch::Contains("different problem"));
+  CHECK(run(dir, dir + "/z", 1, 1, " --shard 3/3") == 2);
+  CHECK_THAT(fesarm::read_file(dir + "/z.log"), Catch::Contains("--shard '3/3'"));
+  fs::remove_all(dir);
+}
