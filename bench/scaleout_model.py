@@ -14,14 +14,14 @@ and uses E(k) = (1 - (1-p)^k) / p of them (geometric until the first
 acceptance), p = acceptance ratio. CMA-ES evaluates its population
 (lambda = 13 for 24 parameters) per generation.
 
-  python3 bench/scaleout_model.py [--t-mean-ms 7.0 --t-max-ms 8.4 --c0-us 110 --c1-us 6.4 --s-us 10 --p 0.48]
+  python3 bench/scaleout_model.py [--t-mean-ms 4.2 --t-max-ms 5.2 --c0-us 110 --c1-us 6.4 --s-us 10 --p 0.48]
 """
 import argparse
 import math
 
 ap = argparse.ArgumentParser()
-ap.add_argument("--t-mean-ms", type=float, default=7.0)
-ap.add_argument("--t-max-ms", type=float, default=8.4)
+ap.add_argument("--t-mean-ms", type=float, default=4.2)
+ap.add_argument("--t-max-ms", type=float, default=5.2)
 ap.add_argument("--c0-us", type=float, default=110.0)
 ap.add_argument("--c1-us", type=float, default=6.4)
 ap.add_argument("--s-us", type=float, default=10.0)

@@ -201,7 +201,8 @@ int main(int argc, char** argv) {
     const FreemanRunsOutcome done = run_freeman_runs(*runs, out_dir, fresh, *trials, stop_signal_received, which);
     if (!done.finished) {
       for (std::size_t k = 0; k < which.size(); ++k)
-        std::fprintf(stderr, "fesarm_freeman: interrupted: %s at trial %d of %d\n", (*runs)[which[k]].folder.c_str(),
+        if (done.runs[k].next_trial < (*runs)[which[k]].trials())
+          std::fprintf(stderr, "fesarm_freeman: interrupted: %s at trial %d of %d\n", (*runs)[which[k]].folder.c_str(),
                      done.runs[k].next_trial, (*runs)[which[k]].trials());
       std::fprintf(stderr, "fesarm_freeman: checkpoints written; re-run the same command to resume\n");
       return kExitInterrupted;
