@@ -15,12 +15,15 @@
 #include <unistd.h>
 
 #include "engine/atomic_file.h"
+#include "tests/freeman/checkpointed_trials.h"
 #include "tests/support/cli_process.h"
 #include "studies/freeman_ilc/ilc_run.h"
 
 namespace fs = std::filesystem;
 
 namespace {
+
+using fesarm::test::checkpointed_trials;
 
 // Short trials (0.5 s wait + 1.5 s movement at 20 ms), one design model.
 const char* kStudy = R"(
@@ -43,15 +46,6 @@ std::string make_tmp() { return fesarm::test::make_temp_dir("fesarm_freeman_resu
 
 int run_to_end(const std::string& cfg, const std::string& out) {
   return fesarm::test::exit_code(std::string(FREEMAN_BINARY) + " " + cfg + " --out " + out + " > /dev/null 2>&1");
-}
-
-int checkpointed_trials(const std::string& ck) {
-  if (!fs::exists(ck)) return 0;
-  try {
-    return fesarm::checkpoint_from_text(fesarm::read_file(ck), ck).next_trial;
-  } catch (const std::exception&) {
-    return 0;
-  }
 }
 
 // Start the command, wait until `trials` trials are checkpointed, send `sig`,

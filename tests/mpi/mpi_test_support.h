@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include <sys/wait.h>
@@ -84,6 +85,24 @@ inline pid_t rank_pid(pid_t parent, int rank) {
       if (var == want) return static_cast<pid_t>(std::stol(name));
   }
   return 0;
+}
+
+// Kills (SIGKILL) rank `rank` of the running mpirun job `job`, then checks
+// that the job stops by itself within timeout_s (no hang), unsuccessfully,
+// with mpirun's message naming the rank in the log at `log_path`.
+inline void kill_rank_and_check_job_stops(pid_t job, int rank, const std::string& log_path, double timeout_s = 60.0) {
+  pid_t worker = 0;
+  for (int i = 0; i < 100 && !(worker = rank_pid(job, rank)); ++i) ::usleep(20000);
+  REQUIRE(worker > 0);
+  ::kill(worker, SIGKILL);
+  const int status = wait_with_timeout(job, timeout_s);
+  REQUIRE(status != -1);  // no hang
+  CHECK_FALSE((WIFEXITED(status) && WEXITSTATUS(status) == 0));
+  std::ifstream in(log_path);
+  const std::string log((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  INFO(log);
+  CHECK_THAT(log, Catch::Contains("rank " + std::to_string(rank)) && Catch::Contains("signal 9"));
+  ::usleep(200000);  // the other ranks' exit
 }
 
 }  // namespace fesarm::test

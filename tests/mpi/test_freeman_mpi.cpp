@@ -18,6 +18,7 @@
 #include "studies/freeman_ilc/freeman_trial_message.h"
 #include "studies/freeman_ilc/ilc_run.h"
 #include "tests/mpi/mpi_test_support.h"
+#include "tests/freeman/checkpointed_trials.h"
 #include "tests/support/cli_process.h"
 
 namespace fs = std::filesystem;
@@ -72,15 +73,6 @@ void require_same_files(const std::string& a, const std::string& b) {
     INFO(b << "/" << fb[i].first);
     CHECK(fa[i].first == fb[i].first);
     CHECK(fa[i].second == fb[i].second);
-  }
-}
-
-int checkpointed_trials(const std::string& ck) {
-  if (!fs::exists(ck)) return 0;
-  try {
-    return fesarm::checkpoint_from_text(fesarm::read_file(ck), ck).next_trial;
-  } catch (const std::exception&) {
-    return 0;
   }
 }
 
@@ -167,18 +159,8 @@ TEST_CASE("MPI: fesarm_freeman killed as a whole, or losing a rank, resumes on a
     const std::string out = dir + "/dead";
     const pid_t job = start(freeman(dir, out, 3, 1, longer) + " > " + out + ".log1 2>&1");
     REQUIRE(wait_for_trials(out + ck, 3, 60.0));
-    pid_t worker = 0;
-    for (int i = 0; i < 100 && !(worker = rank_pid(job, 2)); ++i) ::usleep(20000);
-    REQUIRE(worker > 0);
-    ::kill(worker, SIGKILL);
-    const int status = wait_with_timeout(job, 60.0);
-    REQUIRE(status != -1);  // no hang
-    CHECK_FALSE((WIFEXITED(status) && WEXITSTATUS(status) == 0));
-    const std::string log = fesarm::read_file(out + ".log1");
-    INFO(log);
-    CHECK_THAT(log, Catch::Contains("rank 2") && Catch::Contains("signal 9"));
+    kill_rank_and_check_job_stops(job, 2, out + ".log1");
     CHECK_FALSE(fs::exists(out + "/summary.csv"));
-    ::usleep(200000);
     REQUIRE(run(dir, out, 1, 1, longer) == 0);
     require_same_files(dir + "/reference", out);
   }

@@ -29,6 +29,7 @@ namespace fs = std::filesystem;
 namespace {
 
 using fesarm::test::have_mpi;
+using fesarm::test::kill_rank_and_check_job_stops;
 using fesarm::test::mpirun;
 using fesarm::test::rank_pid;
 using fesarm::test::start;
@@ -155,17 +156,7 @@ TEST_CASE("MPI: a rank that dies stops the job with mpirun's message, never a ha
   const std::string out = dir + "/dead";
   const pid_t job = start(command(dir, out, Run{3, 1, 2, kLonger}) + " > " + out + ".log1 2>&1");
   REQUIRE(wait_for_file(out + "/checkpoints/2_sa_seed3.ckpt", 60.0));
-  pid_t worker = 0;
-  for (int i = 0; i < 100 && !(worker = rank_pid(job, 2)); ++i) ::usleep(20000);
-  REQUIRE(worker > 0);
-  ::kill(worker, SIGKILL);
-  const int status = wait_with_timeout(job, 60.0);
-  REQUIRE(status != -1);  // no hang
-  CHECK_FALSE((WIFEXITED(status) && WEXITSTATUS(status) == 0));
-  const std::string log = fesarm::read_file(out + ".log1");
-  INFO(log);
-  CHECK_THAT(log, Catch::Contains("rank 2") && Catch::Contains("signal 9"));
-  ::usleep(200000);
+  kill_rank_and_check_job_stops(job, 2, out + ".log1");
   REQUIRE(run(dir, out, Run{1, 1, 1, kLonger}) == 0);
   require_same_outputs(dir + "/reference", out);
   fs::remove_all(dir);
