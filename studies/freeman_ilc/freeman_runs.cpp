@@ -97,10 +97,8 @@ Job freeman_trial_job(std::shared_ptr<const std::vector<FreemanRun>> runs, std::
 
 FreemanRunsOutcome run_freeman_runs(const std::vector<FreemanRun>& runs, const std::string& out_dir, bool fresh,
                                     BatchEvaluator& trials, const std::function<bool()>& stop_requested,
-                                    std::vector<std::size_t> which) {
+                                    const std::vector<std::size_t>& which) {
   namespace fs = std::filesystem;
-  if (which.empty())
-    for (std::size_t i = 0; i < runs.size(); ++i) which.push_back(i);
   FreemanRunsOutcome out;
   std::vector<IlcRunOptions> options(which.size());
   std::vector<std::unique_ptr<IlcUpdate>> updates;

@@ -51,13 +51,13 @@ struct FreemanRunsOutcome {
   std::vector<IlcCheckpoint> runs;   // per run, as checkpointed
 };
 
-// Runs (or resumes, unless fresh) the runs `which` (indices into runs; all
-// if empty) to their trial counts into out_dir/<folder>; trials: an
+// Runs (or resumes, unless fresh) the runs `which` (indices into runs) to
+// their trial counts into out_dir/<folder>; trials: an
 // evaluator of freeman_trial_job over `runs`. stop_requested is polled
 // between rounds. Throws BadInput for a checkpoint of another
 // configuration, and what a trial throws. outcome.runs[k] is run which[k]'s.
 FreemanRunsOutcome run_freeman_runs(const std::vector<FreemanRun>& runs, const std::string& out_dir, bool fresh,
                                     BatchEvaluator& trials, const std::function<bool()>& stop_requested,
-                                    std::vector<std::size_t> which = {});
+                                    const std::vector<std::size_t>& which);
 
 }  // namespace fesarm

@@ -187,6 +187,10 @@ TEST_CASE("job arrays: fesarm_freeman --shard I/N parts merged with --merge give
   CHECK_THAT(fesarm::read_file(dir + "/x.log"), Catch::Contains("ellipse_w0.03 is in none of the shards"));
   CHECK(run(dir, dir + "/y", 1, 1, shards + " --set ilc.trials=4") == 2);
   CHECK_THAT(fesarm::read_file(dir + "/y.log"), Catch::Contains("different problem"));
+  // a shard with no run (6 shards of 4 runs) runs none and is finished
+  REQUIRE(run(dir, dir + "/empty", 1, 1, " --shard 5/6") == 0);
+  CHECK(fs::exists(dir + "/empty/shard_done.txt"));
+  CHECK_FALSE(fs::exists(dir + "/empty/model_r0.07"));
   CHECK(run(dir, dir + "/z", 1, 1, " --shard 3/3") == 2);
   CHECK_THAT(fesarm::read_file(dir + "/z.log"), Catch::Contains("--shard '3/3'"));
   fs::remove_all(dir);
