@@ -6,7 +6,7 @@
 //     the study's start gains) spread over R ranks x threads, and per CMA-ES
 //     population (lambda = 6 for 2 parameters: 72 movements);
 //   - communication: wall us per map() of 12 jobs that do nothing, with the
-//     real message sizes (28 doubles in, 42 out per job): the per-evaluation
+//     real message sizes (28 doubles in, 45 out per job): the per-evaluation
 //     cost of going through the ranks;
 //   - the serial part on rank 0 per evaluation: SA's own bookkeeping
 //     (propose, speculate, conclude; 24 parameters, k = 1 and 8) and the
@@ -24,8 +24,9 @@
 #include "optimisation/simulated_annealing.h"
 #include "studies/jagodnik2010/controller_structure.h"
 #include "studies/jagodnik2010/reaching_tasks.h"
-#include "studies/jagodnik2010/trial_jobs.h"
+#include "studies/jagodnik2010/study_translation.h"
 #include "studies/jagodnik2010/trial_message.h"
+#include "studies/study/study_jobs.h"
 
 using namespace fesarm;
 using fesarm::bench::Clock;
@@ -48,9 +49,10 @@ int main(int argc, char** argv) {
   register_builtin_muscles(registry);
   Jagodnik2010StudyConfig cfg;
   cfg.tests.clear();
-  const TrialJobs trials(cfg, registry);
+  const StudyConfig study = jagodnik2010_as_study(cfg, registry);
+  const StudyJobs trials(study, registry);
   const Job job = [&trials](const JobInput& in) {
-    if (in.at(0) == kEmptyJob) return JobOutput(42, 0.0);
+    if (in.at(0) == kEmptyJob) return JobOutput(45, 0.0);
     return trials(in);
   };
   if (!group->is_root()) {
@@ -68,7 +70,7 @@ int main(int argc, char** argv) {
   };
   auto pool_costs = [&](const std::vector<JobOutput>& out) {
     std::vector<TrialOutcome> t;
-    for (const auto& o : out) t.push_back(decode_trial_outcome(o));
+    for (const auto& o : out) t.push_back(decode_study_trial(o).outcome);
     return pooled_cost(t, 0.05).cost;
   };
   const char* where = group->size() > 1 ? "MPI" : "one process";
@@ -106,7 +108,7 @@ int main(int argc, char** argv) {
   }
   const double cpu_per_map = (thread_cpu_s() - cpu0) / maps;
   std::sort(wall.begin(), wall.end());
-  std::printf("| map() of 12 empty jobs (28 doubles in, 42 out each): wall us min / median; rank 0 CPU us | %d | %d | %.1f / %.1f; %.1f |\n",
+  std::printf("| map() of 12 empty jobs (28 doubles in, 45 out each): wall us min / median; rank 0 CPU us | %d | %d | %.1f / %.1f; %.1f |\n",
               group->size(), threads, 1e6 * wall.front(), 1e6 * wall[wall.size() / 2], 1e6 * cpu_per_map);
 
   // Rank 0's serial work per evaluation.

@@ -12,7 +12,7 @@ add_library(fesarm_studies STATIC
   jagodnik2010/reaching_tasks.cpp
   jagodnik2010/trial_evaluation.cpp
   jagodnik2010/trial_message.cpp
-  jagodnik2010/trial_jobs.cpp
+  jagodnik2010/study_translation.cpp
   jagodnik2010/seed_agreement.cpp
   jagodnik2010/study.cpp
   optimiser_config.cpp
@@ -22,6 +22,9 @@ add_library(fesarm_studies STATIC
   study/cost_terms.cpp
   study/study_config.cpp
   study/study_trials.cpp
+  study/study_jobs.cpp
+  study/study_optimisation.cpp
+  study/study_ranks.cpp
   study/scripted_study.cpp
   reach_run.cpp
   simulate_command.cpp

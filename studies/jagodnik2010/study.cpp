@@ -16,15 +16,15 @@
 #include "studies/jagodnik2010/paper_values.h"
 #include "studies/jagodnik2010/reach_config.h"
 #include "studies/jagodnik2010/seed_agreement.h"
-#include "studies/jagodnik2010/trial_jobs.h"
-#include "studies/jagodnik2010/trial_message.h"
+#include "studies/jagodnik2010/study_translation.h"
 #include "studies/exit_codes.h"
 #include "studies/optimiser_config.h"
 #include "studies/plot_script.h"
 #include "studies/output_directory.h"
 #include "studies/problem_file.h"
 #include "studies/stop_signal.h"
-#include "studies/study/study_trials.h"
+#include "studies/study/study_optimisation.h"
+#include "studies/study/study_ranks.h"
 #include "studies/version.h"
 
 namespace fesarm {
@@ -130,22 +130,6 @@ Jagodnik2010StudyConfig read_jagodnik2010_study_config(const Config& c, const Mu
 
 namespace {
 
-constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
-
-struct OptimisedController {
-  std::string controller;
-  std::uint64_t seed = 0;
-  std::string optimiser;
-  Eigen::VectorXd parameters;
-  Eigen::MatrixXd gains;
-  double cost = 0.0;
-  long evaluations = 0;
-  std::string stop_reason;
-  double wall_s = 0.0;
-  long session_evaluations = 0;  // made by this invocation (less than `evaluations` after a resume)
-  bool resumed = false;
-  bool interrupted = false;
-};
 
 std::string num(double v, int prec = 4) {
   if (!std::isfinite(v)) return "nan";
@@ -177,108 +161,42 @@ std::string pct(double ours, double paper) {
   return num(100.0 * (ours - paper) / paper, 1) + " %";
 }
 
+// The study's computations, all on the generic study (studies/study/): its
+// config translated (study_translation.h), its movements as jobs over every
+// rank and thread, its optimisation runs.
 class Study {
  public:
-  Study(Jagodnik2010StudyConfig cfg, const MuscleRegistry& reg, fs::path out, BatchEvaluator& evaluator)
-      : cfg_(std::move(cfg)), reg_(reg), out_(std::move(out)), evaluator_(evaluator) {}
+  Study(const Jagodnik2010StudyConfig& cfg, const StudyConfig& study, const MuscleRegistry& reg, fs::path out,
+        const StudyJobs& jobs, BatchEvaluator& evaluator)
+      : cfg_(cfg), study_(study), reg_(reg), out_(std::move(out)), jobs_(jobs), evaluator_(evaluator) {}
 
-  // The trials of `test` (0: the training tasks; 1..: table4_test_code) under each
-  // gain matrix, over every rank and thread (trial_message.h).
-  std::vector<std::vector<TrialOutcome>> trials(int test, const std::vector<Eigen::MatrixXd>& Gs,
-                                                std::size_t tasks) const {
-    std::vector<JobInput> inputs;
-    inputs.reserve(Gs.size() * tasks);
-    for (const Eigen::MatrixXd& G : Gs)
-      for (std::size_t i = 0; i < tasks; ++i) inputs.push_back(encode(TrialRequest{test, i, G}));
-    const std::vector<JobOutput> outputs = evaluator_.map(inputs);
-    std::vector<std::vector<TrialOutcome>> out(Gs.size());
-    for (std::size_t g = 0; g < Gs.size(); ++g)
-      for (std::size_t i = 0; i < tasks; ++i) out[g].push_back(decode_trial_outcome(outputs[g * tasks + i]));
+  // Eq. (4)-(6) on the 12 training tasks with effort weight w.
+  PooledCost training(const Eigen::MatrixXd& G, double w) const {
+    const auto trials = run_study_jobs(evaluator_, jobs_, 0, {G})[0];
+    const auto terms = cost_terms(trials, study_.reading);
+    PooledCost c;
+    c.cost = weighted_cost(trials, {{"error_deg", 1.0}, {"effort_N", w}}, study_.reading);
+    c.error_deg = terms.at("error_deg");
+    c.effort_N = terms.at("effort_N");
+    return c;
+  }
+  // Test `test` (its index in cfg.tests) under G.
+  std::vector<TrialOutcome> test_trials(std::size_t test, const Eigen::MatrixXd& G) const {
+    const std::vector<StudyTrial> trials = run_study_jobs(evaluator_, jobs_, static_cast<int>(test) + 1, {G})[0];
+    std::vector<TrialOutcome> out;
+    for (const StudyTrial& t : trials) out.push_back(t.outcome);
     return out;
   }
+  const PreparedArm& test_arm(std::size_t test) const { return jobs_.arm(static_cast<int>(test) + 1); }
 
-  // Cost of eq. (4) on the 12 training tasks for each gain matrix.
-  std::vector<double> training_costs(const std::vector<Eigen::MatrixXd>& Gs, double w) const {
-    std::vector<double> f;
-    for (const auto& t : trials(0, Gs, training_tasks().size())) f.push_back(pooled_cost(t, w).cost);
-    return f;
+  // The run of controller `name` (a structure or one of kJagodnikExtraRuns) with `seed`.
+  OptimisationRun optimise(const std::string& name, std::uint64_t seed, const std::vector<OptimisationRun>& earlier) const {
+    for (const StudyController& k : study_.controllers)
+      if (k.name == name)
+        return run_optimisation(controller_run(study_, k, seed, earlier, out_.string(), evaluator_.workers()),
+                                evaluator_, jobs_, study_.reading);
+    throw std::logic_error("no controller " + name);
   }
-  double training_cost(const Eigen::MatrixXd& G, double w, int /*threads: the evaluator's*/,
-                       PooledCost* detail = nullptr) const {
-    const PooledCost c = pooled_cost(trials(0, {G}, training_tasks().size())[0], w);
-    if (detail) *detail = c;
-    return c.cost;
-  }
-  BatchObjective batch_cost(GainStructure structure, double w) const {
-    return [this, structure, w](const std::vector<Eigen::VectorXd>& xs) {
-      std::vector<Eigen::MatrixXd> Gs;
-      for (const auto& x : xs) Gs.push_back(gain_matrix(structure, x));
-      return training_costs(Gs, w);
-    };
-  }
-
-  OptimisedController optimise(GainStructure structure, const std::string& optimiser, std::uint64_t seed,
-                               double w, long cmaes_budget, const std::string& tag,
-                               const Eigen::MatrixXd* start_gains = nullptr) const {
-    const int n = parameter_count(structure);
-    Bounds bounds{Eigen::VectorXd::Constant(n, -cfg_.gain_bound), Eigen::VectorXd::Constant(n, cfg_.gain_bound)};
-    Eigen::VectorXd start2(2);
-    start2 << cfg_.initial_kp_kd[0], cfg_.initial_kp_kd[1];
-    Eigen::VectorXd x0 = parameters_from_gains(
-        structure, start_gains ? *start_gains : gain_matrix(GainStructure::shared2, start2));
-    x0 = x0.cwiseMax(bounds.lower).cwiseMin(bounds.upper);
-    fs::create_directories(out_ / "checkpoints");
-    const std::string ckpt = (out_ / "checkpoints" / (tag + ".ckpt")).string();
-    OptimisedController r;
-    r.controller = to_string(structure);
-    r.seed = seed;
-    r.optimiser = optimiser;
-    const std::string problem = "jagodnik2010 structure " + to_string(structure) + " W " + num(w, 6) +
-                                " fl_width " + num(reg_.resolve_constants(cfg_.arm.muscle_model, cfg_.arm.muscle_constants).at("fl_width"), 6);
-    std::fprintf(stderr, "== optimising controller %s (%d parameters) with %s, seed %llu, W = %g; checkpoint %s\n",
-                 r.controller.c_str(), n, optimiser.c_str(), static_cast<unsigned long long>(seed), w, ckpt.c_str());
-    OptimisationResult res;
-    if (optimiser == "sa") {
-      SimulatedAnnealingSettings s = cfg_.sa;
-      s.seed = seed;
-      s.problem_name = problem;
-      s.checkpoint.path = ckpt;
-      s.progress = print_progress_to_stderr;
-      s.stop_requested = stop_signal_received;
-      // Speculation: enough trial points for every rank and thread (any
-      // value gives the same result with the counter stream).
-      s.speculation = cfg_.sa_speculation > 0 ? cfg_.sa_speculation
-                      : s.random_stream == SaRandomStream::counter
-                          ? std::max(1, (evaluator_.workers() + 11) / 12)
-                          : 1;
-      res = simulated_annealing_batch(batch_cost(structure, w), bounds, x0, s);
-    } else {
-      CmaesSettings s = cfg_.cmaes;
-      s.seed = seed;
-      s.max_evaluations = cmaes_budget;
-      if (start_gains) s.initial_sigma = cfg_.warm_start_sigma;  // stay near the warm start
-      s.problem_name = problem;
-      s.checkpoint.path = ckpt;
-      s.progress = print_progress_to_stderr;
-      s.stop_requested = stop_signal_received;
-      res = cmaes(batch_cost(structure, w), bounds, x0, s);
-    }
-    r.parameters = res.x;
-    r.gains = gain_matrix(structure, res.x);
-    r.cost = res.f;
-    r.evaluations = res.evaluations;
-    r.stop_reason = to_string(res.stop_reason);
-    r.wall_s = res.session_wall_time_s;
-    r.session_evaluations = res.session_evaluations;
-    r.resumed = res.resumed;
-    r.interrupted = res.stop_reason == StopReason::interrupted;
-    return r;
-  }
-
-  std::vector<Jagodnik2010ArmOptions> arms_for(const std::string& test, std::size_t n) const {
-    return test_arms(cfg_, test, n);
-  }
-  TrialSettings trial_settings_for(const std::string& test) const { return test_trial_settings(cfg_, test); }
 
   // The Discussion's PID remark ("could leave muscles activated when the
   // reaching target has been achieved"): on the 12 training tasks, the
@@ -298,12 +216,12 @@ class Study {
       double sum = 0.0;
     };
     AtTarget r;
-    const auto tasks = training_tasks();
     int successful = 0;
-    for (const ReachingTask& task : tasks) {
+    for (std::size_t i = 0; i < study_.training.size(); ++i) {
       LastExcitation last;
-      const TrialOutcome t = run_trial(reg_, cfg_.arm, G, task, cfg_.trial, &last);
-      r.excitation_sum += last.sum / static_cast<double>(tasks.size());
+      const TrialOutcome t =
+          run_study_trial(study_.arm, jobs_.arm(0), reg_, G, study_.training[i], i, study_.trial, &last).outcome;
+      r.excitation_sum += last.sum / static_cast<double>(study_.training.size());
       const double ss = t.metrics.steady_state_error_deg(cfg_.reading);
       if (t.metrics.failed_under(cfg_.reading)) {
         ++r.failed;
@@ -316,21 +234,18 @@ class Study {
     return r;
   }
 
+  // Fig. 4's movement, (20, 20) -> (80, 80) deg.
   void record_movement(const Eigen::MatrixXd& G, const std::string& file) const {
-    auto model = build_model(make_jagodnik2010_arm(cfg_.arm, reg_));
-    TrajectoryRecorder rec(*model);
-    ReachingTask task{{20, 20}, {80, 80}};
-    run_trial(reg_, cfg_.arm, G, task, cfg_.trial, &rec);
-    write_file_atomically((out_ / file).string(), to_csv(rec.trajectory()));
+    record_study_movement(study_.arm, jobs_.arm(0), reg_, G, StudyTask{Eigen::Vector2d(20, 20), Eigen::Vector2d(80, 80)},
+                          study_.trial, (out_ / file).string());
   }
 
-  const Jagodnik2010StudyConfig& cfg() const { return cfg_; }
-  const fs::path& out() const { return out_; }
-
  private:
-  Jagodnik2010StudyConfig cfg_;
+  const Jagodnik2010StudyConfig& cfg_;
+  const StudyConfig& study_;
   const MuscleRegistry& reg_;
   fs::path out_;
+  const StudyJobs& jobs_;
   BatchEvaluator& evaluator_;
 };
 
@@ -352,27 +267,6 @@ std::string problem_definition(const Jagodnik2010StudyConfig& cfg, const MuscleR
                                          {"optimiser", cfg.optimiser}}}}
     << "\n";
   return s.str();
-}
-
-}  // namespace
-
-namespace {
-
-// A rank other than 0 of an MPI job: the config as rank 0 read it, then its
-// trials until rank 0 is done. SIGINT/SIGTERM (mpirun forwards them to every
-// rank) are left to rank 0, which checkpoints and releases the workers.
-int serve_jagodnik2010_trials(ProcessGroup& group, const std::string& config_path,
-                              const std::vector<std::string>& overrides) {
-  install_stop_signal_handlers();
-  const std::optional<std::string> text = group.broadcast(std::string());
-  if (!text) return kExitBadInput;  // rank 0 failed before it started, and says why
-  MuscleRegistry registry;
-  register_builtin_muscles(registry);
-  const Jagodnik2010StudyConfig cfg =
-      read_jagodnik2010_study_config(Config::from_string(*text, config_path, overrides), registry);
-  const TrialJobs jobs(cfg, registry);
-  group.serve(std::cref(jobs), cfg.threads);
-  return kExitSuccess;
 }
 
 }  // namespace
@@ -421,7 +315,7 @@ int run_jagodnik2010_study(const std::string& config_path, const std::string& ou
                            const StudyParts& parts) {
   // Under mpirun / srun: rank 0 runs the study, the others its trials.
   const std::unique_ptr<ProcessGroup> group = start_process_group();
-  if (!group->is_root()) return serve_jagodnik2010_trials(*group, config_path, overrides);
+  if (!group->is_root()) return serve_study_movements(*group, config_path, overrides, read_jagodnik2010_as_study);
   const auto wall0 = std::chrono::steady_clock::now();
   // Locked before the config is read; only a finished study has a report.
   OutputDirectory out_directory(out_dir, {"report.md"});
@@ -443,33 +337,22 @@ int run_jagodnik2010_study(const std::string& config_path, const std::string& ou
   // The other ranks parse the very text rank 0 read (no shared file system
   // needed for the config; files it names must be readable on every node).
   group->broadcast(read_file(config_path));
-  const TrialJobs jobs(cfg, registry);
+  const StudyConfig study_cfg = jagodnik2010_as_study(cfg, registry);
+  const StudyJobs jobs(study_cfg, registry);
   const std::unique_ptr<BatchEvaluator> evaluator = group->evaluator(std::cref(jobs), cfg.threads);
   if (group->size() > 1)
     std::fprintf(stderr, "== %s, %d threads each: trials spread over %d workers\n", group->description().c_str(),
                  cfg.threads, evaluator->workers());
-  Study study(cfg, registry, out, *evaluator);
+  const Study study(cfg, study_cfg, registry, out, jobs, *evaluator);
 
   // 1. Optimisation (Table 3), every controller and seed.
-  std::vector<OptimisedController> runs;
-  auto rank = [](const std::string& c) { return c == "2" ? 0 : (c == "16" ? 1 : 2); };
+  std::vector<OptimisationRun> runs;
   std::size_t run_index = 0;
   for (const std::string& c : cfg.controllers)
     for (std::uint64_t seed : cfg.seeds) {
       if (shard && static_cast<int>(run_index++ % static_cast<std::size_t>(parts.shard_count)) != parts.shard_index)
         continue;
-      const std::string tag = c + "_" + cfg.optimiser + "_seed" + std::to_string(seed);
-      // Warm start: the best run so far of the richest smaller structure.
-      const OptimisedController* from = nullptr;
-      for (const auto& r : runs)
-        if (cfg.warm_start && rank(r.controller) < rank(c) &&
-            (!from || rank(r.controller) > rank(from->controller) ||
-             (r.controller == from->controller && r.cost < from->cost)))
-          from = &r;
-      if (from) std::fprintf(stderr, "   warm start from controller %s (cost %.4f)\n", from->controller.c_str(), from->cost);
-      runs.push_back(study.optimise(gain_structure_from_string(c), cfg.optimiser, seed,
-                                    cfg.effort_weight_per_N, cfg.cmaes.max_evaluations, tag,
-                                    from ? &from->gains : nullptr));
+      runs.push_back(study.optimise(c, seed, runs));
       if (runs.back().interrupted) {
         std::fprintf(stderr, "interrupted: checkpoint written; re-run the same command to resume\n");
         return 130;
@@ -486,17 +369,12 @@ int run_jagodnik2010_study(const std::string& config_path, const std::string& ou
     return kExitSuccess;
   }
   // Best run per controller; every run is compared with it in seed_agreement.csv.
-  std::vector<OptimisedController> best;
+  std::vector<OptimisationRun> best;
   std::string runs_csv =
       "controller,optimiser,seed,cost,evaluations,session_evaluations,resumed,stop_reason,session_wall_s,parameters\n";
-  for (const std::string& c : cfg.controllers) {
-    const OptimisedController* b = nullptr;
-    for (const auto& r : runs)
-      if (r.controller == c && (!b || r.cost < b->cost)) b = &r;
-    best.push_back(*b);
-  }
+  for (const std::string& c : cfg.controllers) best.push_back(*best_run(runs, c));
   for (const auto& r : runs) {
-    runs_csv += r.controller + "," + r.optimiser + "," + std::to_string(r.seed) + "," + num(r.cost, 6) + "," +
+    runs_csv += r.controller + "," + r.method + "," + std::to_string(r.seed) + "," + num(r.cost, 6) + "," +
                 std::to_string(r.evaluations) + "," + std::to_string(r.session_evaluations) + "," +
                 (r.resumed ? "true" : "false") + "," + r.stop_reason + "," + num(r.wall_s, 1) + ",";
     for (Eigen::Index i = 0; i < r.parameters.size(); ++i) runs_csv += (i ? " " : "") + num(r.parameters[i], 6);
@@ -521,8 +399,7 @@ int run_jagodnik2010_study(const std::string& config_path, const std::string& ou
     exact += controller + "," + test + "," + q + "," + buf + "\n";
   };
   for (const auto& b : best) {
-    PooledCost pc;
-    study.training_cost(b.gains, cfg.effort_weight_per_N, cfg.threads, &pc);
+    const PooledCost pc = study.training(b.gains, cfg.effort_weight_per_N);
     table3.push_back(pc);
     exact_row(b.controller, "training", "cost", pc.cost);
     exact_row(b.controller, "training", "error_deg", pc.error_deg);
@@ -551,7 +428,6 @@ int run_jagodnik2010_study(const std::string& config_path, const std::string& ou
   write_file_atomically((out / "gains.csv").string(), gains_csv);
 
   // 3. Table 4.
-  const std::vector<ReachingTask> tasks = random_tasks(cfg.evaluation_tasks, cfg.evaluation_seed);
   std::string t4csv = "controller,test,quantity,paper,fesarm,difference_percent\n";
   std::string t4md = "| controller | test | error ° (paper / fesarm) | SS error ° (paper / fesarm) | effort N (paper / fesarm) | failed (paper / fesarm, of " +
                      std::to_string(cfg.evaluation_tasks) + ") |\n|---|---|---|---|---|---|\n";
@@ -564,9 +440,11 @@ int run_jagodnik2010_study(const std::string& config_path, const std::string& ou
   const std::size_t table4_runs = best.size() * cfg.tests.size();
   std::size_t table4_done = 0;
   for (const auto& b : best)
-    for (const std::string& test : cfg.tests) {
-      const auto arms = study.arms_for(test, tasks.size());
-      const auto trials = study.trials(table4_test_code(test), {b.gains}, tasks.size())[0];
+    for (std::size_t ti = 0; ti < cfg.tests.size(); ++ti) {
+      const std::string& test = cfg.tests[ti];
+      const auto& arms = study.test_arm(ti).jagodnik;
+      const auto trials = study.test_trials(ti, b.gains);
+      const std::vector<StudyTask>& tasks = study_cfg.tests[ti].tasks;
       const TestSummary s = summarise(trials, cfg.reading);
       for (std::size_t i = 0; i < trials.size(); ++i) {  // one row per trial, for inspecting failures
         const ReachingMetrics& m = trials[i].metrics;
@@ -626,32 +504,27 @@ int run_jagodnik2010_study(const std::string& config_path, const std::string& ou
 
   // 4. Figures: Fig. 4 and the Discussion's comparisons.
   // Fig. 4 is the 24-parameter controller; without it, the first one studied.
-  const OptimisedController* fig4_ptr = &best.front();
+  const OptimisationRun* fig4_ptr = &best.front();
   for (const auto& b : best)
     if (b.controller == "24") fig4_ptr = &b;
-  const OptimisedController& fig4 = *fig4_ptr;
+  const OptimisationRun& fig4 = *fig4_ptr;
   study.record_movement(fig4.gains, "fig4_timeseries.csv");
   std::string extras;
   if (cfg.p_only_comparison) {
-    const auto p = study.optimise(GainStructure::p_only1, "cmaes", 1, cfg.effort_weight_per_N, cfg.extra_run_evaluations, "p_only_cmaes_seed1");
+    const auto p = study.optimise("p_only", 1, best);
     if (p.interrupted) return 130;
     study.record_movement(p.gains, "p_only_timeseries.csv");
-    PooledCost pc;
-    study.training_cost(p.gains, cfg.effort_weight_per_N, cfg.threads, &pc);
+    const PooledCost pc = study.training(p.gains, cfg.effort_weight_per_N);
     extras += "- P-only controller (Discussion), Kp = " + num(p.parameters[0], 4) + ": 12-task cost " + num(pc.cost, 3) +
               " (error " + num(pc.error_deg, 2) + "°, effort " + num(pc.effort_N, 2) + " N).\n";
   }
   if (cfg.pid_comparison) {
     // Warm start: the best 2-parameter PD controller with Ki = 0.
-    const OptimisedController* pd2 = nullptr;
-    for (const auto& b : best)
-      if (b.controller == "2") pd2 = &b;
-    const auto pid = study.optimise(GainStructure::pid3, "cmaes", 1, cfg.effort_weight_per_N,
-                                    cfg.extra_run_evaluations, "pid_cmaes_seed1", pd2 ? &pd2->gains : nullptr);
+    const OptimisationRun* pd2 = best_run(best, "2");
+    const auto pid = study.optimise("pid", 1, best);
     if (pid.interrupted) return 130;
     study.record_movement(pid.gains, "pid_timeseries.csv");
-    PooledCost pc;
-    study.training_cost(pid.gains, cfg.effort_weight_per_N, cfg.threads, &pc);
+    const PooledCost pc = study.training(pid.gains, cfg.effort_weight_per_N);
     const auto with_i = study.at_target(pid.gains);
     extras += "- PID controller (Discussion; shared Kp, Kd and integral gain Ki, warm-started from " +
               std::string(pd2 ? "the 2-parameter PD optimum" : "the initial PD gains") + " with Ki = 0): Kp = " +
@@ -674,8 +547,7 @@ int run_jagodnik2010_study(const std::string& config_path, const std::string& ou
       p << parameters_from_gains(GainStructure::shared2, pd2->gains), cfg.pid_demo_ki;
       const Eigen::MatrixXd G = gain_matrix(GainStructure::pid3, p);
       study.record_movement(G, "pid_demo_timeseries.csv");
-      PooledCost dc;
-      study.training_cost(G, cfg.effort_weight_per_N, cfg.threads, &dc);
+      const PooledCost dc = study.training(G, cfg.effort_weight_per_N);
       const auto demo = study.at_target(G);
       extras += "- The 2-parameter PD optimum plus a fixed Ki = " + num(cfg.pid_demo_ki, 3) +
                 " rad⁻¹ s⁻¹ (`figures.pid_demo_ki`, not optimised): 12-task cost " + num(dc.cost, 3) + " (error " +
@@ -685,11 +557,10 @@ int run_jagodnik2010_study(const std::string& config_path, const std::string& ou
     }
   }
   if (cfg.low_weight_per_N > 0.0) {
-    const auto lw = study.optimise(GainStructure::shared2, "cmaes", 1, cfg.low_weight_per_N, cfg.extra_run_evaluations, "low_weight_cmaes_seed1");
+    const auto lw = study.optimise("low_weight", 1, best);
     if (lw.interrupted) return 130;
     study.record_movement(lw.gains, "low_weight_timeseries.csv");
-    PooledCost pc;
-    study.training_cost(lw.gains, cfg.low_weight_per_N, cfg.threads, &pc);
+    const PooledCost pc = study.training(lw.gains, cfg.low_weight_per_N);
     extras += "- 2-parameter controller optimised with too low W = " + num(cfg.low_weight_per_N, 4) + " N⁻¹: Kp = " +
               num(lw.parameters[0], 3) + ", Kd = " + num(lw.parameters[1], 3) + "; error " + num(pc.error_deg, 2) +
               "°, effort " + num(pc.effort_N, 2) + " N.\n";

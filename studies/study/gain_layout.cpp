@@ -1,5 +1,6 @@
 #include "studies/study/gain_layout.h"
 
+#include <cmath>
 #include <cstdlib>
 #include <sstream>
 #include <stdexcept>
@@ -29,7 +30,9 @@ Eigen::VectorXd parameters_from_gains(const GainLayout& l, const Eigen::MatrixXd
       const GainEntry& e = l.at(r, c);
       if (e.parameter < 0 || e.coefficient == 0.0) continue;
       const double g = r < G.rows() && c < G.cols() ? G(r, c) : 0.0;
-      sum[e.parameter] += e.coefficient == 1.0 ? g : (e.coefficient == -1.0 ? -g : g / e.coefficient);
+      const double term = e.coefficient == 1.0 ? g : (e.coefficient == -1.0 ? -g : g / e.coefficient);
+      // The first term as it is (a single entry keeps a gain of -0 as -0).
+      sum[e.parameter] = n[e.parameter] == 0 ? term : sum[e.parameter] + term;
       ++n[e.parameter];
     }
   for (int k = 0; k < l.dimension(); ++k)
@@ -37,6 +40,9 @@ Eigen::VectorXd parameters_from_gains(const GainLayout& l, const Eigen::MatrixXd
   return sum;
 }
 
+// The structures' matrices bit for bit, signed zeros included: an entry the
+// structure writes as -sign(d) p with d = 0 is the parameter times -0
+// (its sign follows p's), and a fixed entry keeps the structure's zero.
 GainLayout jagodnik_layout(const std::string& name) {
   const GainStructure s = gain_structure_from_string(name);
   GainLayout l;
@@ -46,15 +52,26 @@ GainLayout jagodnik_layout(const std::string& name) {
   l.rows = static_cast<int>(G0.rows());
   l.cols = static_cast<int>(G0.cols());
   l.entries.assign(static_cast<std::size_t>(l.rows * l.cols), GainEntry{});
+  for (int r = 0; r < l.rows; ++r)
+    for (int c = 0; c < l.cols; ++c) l.entries[static_cast<std::size_t>(r * l.cols + c)].coefficient = G0(r, c);
+  std::vector<bool> zero_coefficient(l.entries.size(), false);
   for (int k = 0; k < n; ++k) {
     const Eigen::MatrixXd Gk = gain_matrix(s, Eigen::VectorXd::Unit(n, k));
+    const Eigen::MatrixXd Gm = gain_matrix(s, -Eigen::VectorXd::Unit(n, k));
     for (int r = 0; r < l.rows; ++r)
-      for (int c = 0; c < l.cols; ++c)
+      for (int c = 0; c < l.cols; ++c) {
+        const auto i = static_cast<std::size_t>(r * l.cols + c);
+        GainEntry& e = l.entries[i];
         if (Gk(r, c) != 0.0) {
-          GainEntry& e = l.entries[static_cast<std::size_t>(r * l.cols + c)];
-          if (e.parameter >= 0) throw std::logic_error("jagodnik_layout: an entry depends on two parameters");
+          if (e.parameter >= 0 && !zero_coefficient[i])
+            throw std::logic_error("jagodnik_layout: an entry depends on two parameters");
           e = {k, Gk(r, c)};
+          zero_coefficient[i] = false;
+        } else if (std::signbit(Gk(r, c)) != std::signbit(Gm(r, c)) && e.parameter < 0) {
+          e = {k, Gk(r, c)};  // +-0 times p_k
+          zero_coefficient[i] = true;
         }
+      }
   }
   return l;
 }

@@ -12,7 +12,8 @@
 #include "studies/plot_script.h"
 #include "studies/problem_file.h"
 #include "studies/stop_signal.h"
-#include "studies/study/study_trials.h"
+#include "studies/study/study_optimisation.h"
+#include "studies/study/study_ranks.h"
 #include "studies/version.h"
 
 namespace fesarm {
@@ -33,18 +34,6 @@ std::string num(double v, int prec = 4) {
   return buf;
 }
 
-struct Run {
-  std::string controller;
-  std::uint64_t seed = 0;
-  Eigen::VectorXd parameters;
-  Eigen::MatrixXd gains;
-  double cost = 0.0;
-  long evaluations = 0, session_evaluations = 0;
-  std::string stop_reason;
-  bool resumed = false, interrupted = false;
-  double wall_s = 0.0;
-};
-
 // Everything that changes a cost: the effective config without the
 // optimiser's stop rules, threads, tests and report.
 std::string problem_definition(const StudyConfig& cfg) {
@@ -54,97 +43,16 @@ std::string problem_definition(const StudyConfig& cfg) {
     o->erase("seeds");
     o->erase("threads");
   }
+  if (auto* ks = t["controllers"].as_table())
+    for (auto&& [name, k] : *ks)
+      if (auto* kt = k.as_table()) {
+        kt->erase("seeds");
+        kt->erase("max_evaluations");
+      }
   std::ostringstream s;
   s << "# the problem these checkpoints belong to; resuming requires the same\n" << t << "\n";
   return s.str();
 }
-
-class Study {
- public:
-  Study(const StudyConfig& cfg, const MuscleRegistry& reg, fs::path out) : cfg_(cfg), reg_(reg), out_(std::move(out)) {
-    training_arm_ = prepare_arm(cfg_.arm, ArmPerturbation{}, cfg_.training.size());
-  }
-
-  std::vector<StudyTrial> training_trials(const Eigen::MatrixXd& G, int threads) const {
-    return run_study_trials(cfg_.arm, training_arm_, reg_, G, cfg_.training, cfg_.trial, threads);
-  }
-  double training_cost(const Eigen::MatrixXd& G, int threads) const {
-    return weighted_cost(training_trials(G, threads), cfg_.weights, cfg_.reading);
-  }
-
-  Run optimise(const StudyController& k, std::uint64_t seed) const {
-    Run r;
-    r.controller = k.name;
-    r.seed = seed;
-    const Bounds bounds{k.lower, k.upper};
-    if (cfg_.optimiser == "none") {
-      const auto t0 = std::chrono::steady_clock::now();
-      r.parameters = k.start;
-      r.gains = gains(k.layout, k.start);
-      r.cost = training_cost(r.gains, cfg_.threads);
-      r.evaluations = r.session_evaluations = 1;
-      r.stop_reason = "none";
-      r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      return r;
-    }
-    fs::create_directories(out_ / "checkpoints");
-    const std::string ckpt =
-        (out_ / "checkpoints" / (k.name + "_" + cfg_.optimiser + "_seed" + std::to_string(seed) + ".ckpt")).string();
-    const std::string problem = "fesarm study " + cfg_.arm.model + " controller " + k.name + " (" + k.layout_name +
-                                ", " + std::to_string(k.layout.dimension()) + " parameters)";
-    std::fprintf(stderr, "== optimising controller %s (%d parameters) with %s, seed %llu; checkpoint %s\n",
-                 k.name.c_str(), k.layout.dimension(), cfg_.optimiser.c_str(), static_cast<unsigned long long>(seed),
-                 ckpt.c_str());
-    auto common = [&](auto settings) {  // SimulatedAnnealingSettings or CmaesSettings
-      settings.seed = seed;
-      settings.problem_name = problem;
-      settings.checkpoint.path = ckpt;
-      settings.progress = print_progress_to_stderr;
-      settings.stop_requested = stop_signal_received;
-      return settings;
-    };
-    OptimisationResult res;
-    if (cfg_.optimiser == "sa") {
-      // SA: one evaluation at a time, its movements in parallel.
-      res = simulated_annealing(
-          [&](const Eigen::VectorXd& p) { return training_cost(gains(k.layout, p), cfg_.threads); }, bounds,
-          k.start, common(cfg_.sa));
-    } else {
-      // CMA-ES: a generation in parallel, each evaluation's movements on one thread.
-      res = cmaes(make_parallel_batch_objective(
-                      [&](const Eigen::VectorXd& p) { return training_cost(gains(k.layout, p), 1); }, cfg_.threads),
-                  bounds, k.start, common(cfg_.cmaes));
-    }
-    r.parameters = res.x;
-    r.gains = gains(k.layout, res.x);
-    r.cost = res.f;
-    r.evaluations = res.evaluations;
-    r.session_evaluations = res.session_evaluations;
-    r.stop_reason = to_string(res.stop_reason);
-    r.resumed = res.resumed;
-    r.interrupted = res.stop_reason == StopReason::interrupted;
-    r.wall_s = res.session_wall_time_s;
-    return r;
-  }
-
-  // The first training task under G, for the figures.
-  void record_movement(const Eigen::MatrixXd& G, const std::string& file) const {
-    std::shared_ptr<const Model> model =
-        cfg_.arm.model == "jagodnik2010"
-            ? build_model(make_jagodnik2010_arm(cfg_.arm.jagodnik, reg_))
-            : build_model(make_holzbaur2005_spec(cfg_.arm.holzbaur_arm, reg_, cfg_.arm.holzbaur.muscle.model,
-                                                 cfg_.arm.holzbaur.muscle.constants));
-    TrajectoryRecorder rec(*model);
-    run_study_trial(cfg_.arm, training_arm_, reg_, G, cfg_.training.front(), 0, cfg_.trial, &rec);
-    write_file_atomically((out_ / file).string(), to_csv(rec.trajectory()));
-  }
-
- private:
-  const StudyConfig& cfg_;
-  const MuscleRegistry& reg_;
-  fs::path out_;
-  PreparedArm training_arm_;
-};
 
 std::string terms_header() {
   std::string h;
@@ -161,6 +69,9 @@ std::string terms_row(const std::map<std::string, double>& terms) {
 
 int run_study(const std::string& config_path, const std::string& out_dir, const std::vector<std::string>& overrides,
               const std::string& command_line) {
+  // Under mpirun / srun: rank 0 runs the study, the others its movements.
+  const std::unique_ptr<ProcessGroup> group = start_process_group();
+  if (!group->is_root()) return serve_study_movements(*group, config_path, overrides, read_study_config);
   const auto wall0 = std::chrono::steady_clock::now();
   OutputDirectory out_directory(out_dir, {"report.md"});  // locked before the config is read
   MuscleRegistry registry;
@@ -169,10 +80,9 @@ int run_study(const std::string& config_path, const std::string& out_dir, const 
   StudyConfig cfg = read_study_config(config, registry);
   cfg.trial.simulation.stop_requested = stop_signal_received;  // honoured inside a movement
   // Every test's arm, built before anything is written (a refusal names the test).
-  std::vector<PreparedArm> test_arms;
   for (const StudyTest& t : cfg.tests) {
     try {
-      test_arms.push_back(prepare_arm(cfg.arm, t.perturbation, t.tasks.size()));
+      prepare_arm(cfg.arm, t.perturbation, t.tasks.size());
     } catch (const std::exception& e) {
       config.fail("tests." + t.name + ".mass_scale", std::string("the perturbed arm cannot be built: ") + e.what());
     }
@@ -188,38 +98,43 @@ int run_study(const std::string& config_path, const std::string& out_dir, const 
   }
   require_same_problem(out / "problem.toml", problem_definition(cfg));
   install_stop_signal_handlers();
-  const Study study(cfg, registry, out);
+  // The other ranks parse the very text rank 0 read.
+  group->broadcast(read_file(config_path));
+  const StudyJobs jobs(cfg, registry);
+  const std::unique_ptr<BatchEvaluator> evaluator = group->evaluator(std::cref(jobs), cfg.threads);
+  if (group->size() > 1)
+    std::fprintf(stderr, "== %s, %d threads each: movements spread over %d workers\n", group->description().c_str(),
+                 cfg.threads, evaluator->workers());
 
-  // 1. Optimisation, every controller and seed.
-  std::vector<Run> runs;
-  for (const StudyController& k : cfg.controllers)
-    for (std::uint64_t seed : cfg.optimiser == "none" ? std::vector<std::uint64_t>{0} : cfg.seeds) {
-      runs.push_back(study.optimise(k, seed));
+  // 1. Optimisation, every controller and seed (each its own run: study_optimisation.h).
+  std::vector<OptimisationRun> runs;
+  for (const StudyController& k : cfg.controllers) {
+    const std::string method = k.method.empty() ? cfg.optimiser : k.method;
+    const std::vector<std::uint64_t> seeds = method == "none" ? std::vector<std::uint64_t>{0}
+                                             : k.seeds.empty() ? cfg.seeds : k.seeds;
+    for (std::uint64_t seed : seeds) {
+      runs.push_back(run_optimisation(controller_run(cfg, k, seed, runs, out_dir, evaluator->workers()), *evaluator,
+                                      jobs, cfg.reading));
       if (runs.back().interrupted) {
         std::fprintf(stderr, "interrupted: checkpoint written; re-run the same command to resume\n");
         return 130;
       }
     }
+  }
   std::string runs_csv = "controller,layout,optimiser,seed,cost,evaluations,session_evaluations,resumed,stop_reason,session_wall_s,parameters\n";
-  for (const Run& r : runs) {
+  for (const OptimisationRun& r : runs) {
     const StudyController* k = nullptr;
     for (const auto& c : cfg.controllers)
       if (c.name == r.controller) k = &c;
-    runs_csv += r.controller + "," + k->layout_name + "," + cfg.optimiser + "," + std::to_string(r.seed) + "," +
+    runs_csv += r.controller + "," + k->layout_name + "," + r.method + "," + std::to_string(r.seed) + "," +
                 exact(r.cost) + "," + std::to_string(r.evaluations) + "," + std::to_string(r.session_evaluations) +
                 "," + (r.resumed ? "true" : "false") + "," + r.stop_reason + "," + num(r.wall_s, 1) + ",";
     for (Eigen::Index i = 0; i < r.parameters.size(); ++i) runs_csv += (i ? " " : "") + exact(r.parameters[i]);
     runs_csv += "\n";
   }
   write_file_atomically((out / "optimisation_runs.csv").string(), runs_csv);
-  std::vector<Run> best;
-  for (const StudyController& k : cfg.controllers) {
-    const Run* b = nullptr;
-    for (const Run& r : runs)
-      if (r.controller == k.name && (!b || r.cost < b->cost)) b = &r;
-    best.push_back(*b);
-  }
-
+  std::vector<OptimisationRun> best;
+  for (const StudyController& k : cfg.controllers) best.push_back(*best_run(runs, k.name));
   // 2. The best controllers on the training tasks (Jagodnik's Table 3).
   std::string results = "controller,test,quantity,value\n";
   auto result = [&results](const std::string& k, const std::string& t, const std::string& q, double v) {
@@ -236,9 +151,9 @@ int run_study(const std::string& config_path, const std::string& out_dir, const 
     for (const auto& q : cfg.arm.coordinate_names) gains_csv += "," + std::string(b == 0 ? "G_" : (b == 1 ? "G_d" : "G_i")) + q;
   gains_csv += "\n";
   for (std::size_t i = 0; i < best.size(); ++i) {
-    const Run& b = best[i];
+    const OptimisationRun& b = best[i];
     const StudyController& k = cfg.controllers[i];
-    const auto trials = study.training_trials(b.gains, cfg.threads);
+    const auto trials = run_study_jobs(*evaluator, jobs, 0, {b.gains})[0];
     const double cost = weighted_cost(trials, cfg.weights, cfg.reading);
     const auto terms = cost_terms(trials, cfg.reading);
     t3csv += b.controller + "," + exact(cost) + terms_row(terms) + "\n";
@@ -268,11 +183,10 @@ int run_study(const std::string& config_path, const std::string& out_dir, const 
   const auto tests_start = std::chrono::steady_clock::now();
   const std::size_t total = best.size() * cfg.tests.size();
   std::size_t done = 0;
-  for (const Run& b : best)
+  for (const OptimisationRun& b : best)
     for (std::size_t ti = 0; ti < cfg.tests.size(); ++ti) {
       const StudyTest& test = cfg.tests[ti];
-      const auto trials = run_study_trials(cfg.arm, test_arms[ti], registry, b.gains, test.tasks,
-                                           trial_settings_for(cfg.trial, test.perturbation), cfg.threads);
+      const auto trials = run_study_jobs(*evaluator, jobs, static_cast<int>(ti) + 1, {b.gains})[0];
       std::vector<TrialOutcome> outcomes;
       for (const auto& t : trials) outcomes.push_back(t.outcome);
       const TestSummary s = summarise(outcomes, cfg.reading);
@@ -300,7 +214,9 @@ int run_study(const std::string& config_path, const std::string& out_dir, const 
   write_file_atomically((out / "results_exact.csv").string(), results);
 
   // 4. Time series and figures.
-  for (const Run& b : best) study.record_movement(b.gains, "movement_" + b.controller + ".csv");
+  for (const OptimisationRun& b : best)
+    record_study_movement(cfg.arm, jobs.arm(0), registry, b.gains, cfg.training.front(), cfg.trial,
+                          (out / ("movement_" + b.controller + ".csv")).string());
   std::string figures_note;
   if (cfg.make_figures) figures_note = run_plot_script("studies/study/plot_study.py", out.string());
 

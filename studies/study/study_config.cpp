@@ -1,5 +1,6 @@
 #include "studies/study/study_config.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -282,6 +283,60 @@ std::vector<StudyTask> draw_tasks(int n, std::uint64_t seed, const Eigen::Vector
   return tasks;
 }
 
+
+// A controller's own run (docs/study.md, "Runs"): method, seeds, budget,
+// cost and warm start; only the keys given are written to the effective config.
+void read_controller_run(Reader& r, StudyConfig& s, std::size_t index) {
+  const Config& c = r.config();
+  StudyController& k = s.controllers[index];
+  const std::string p = "controllers." + k.name;
+  if (c.has(p + ".method")) k.method = r.string(p + ".method", std::nullopt, {"sa", "cmaes", "none"});
+  const std::string method = k.method.empty() ? s.optimiser : k.method;
+  if (c.has(p + ".seeds"))
+    for (double seed : r.numbers(p + ".seeds", std::nullopt, 0, 0, 1e15)) {
+      if (seed != std::floor(seed)) c.fail(p + ".seeds", "seeds must be whole numbers");
+      k.seeds.push_back(static_cast<std::uint64_t>(seed));
+    }
+  if (c.has(p + ".max_evaluations")) k.max_evaluations = r.integer(p + ".max_evaluations", std::nullopt, 1, 1L << 40);
+  for (const char* term : kCostTermNames) {
+    const std::string key = p + ".cost." + term;
+    if (c.has(key)) k.weights[term] = r.number(key, std::nullopt, -1e6, 1e6);
+  }
+  c.keys_of(p + ".cost");  // any other key is reported by reject_unknown
+  if (c.has(p + ".warm_start_from")) {
+    k.warm_start_from = r.string(p + ".warm_start_from", std::nullopt);
+    bool earlier = false;
+    for (std::size_t i = 0; i < index; ++i) earlier = earlier || s.controllers[i].name == k.warm_start_from;
+    if (!earlier)
+      c.fail(p + ".warm_start_from", "must name a controller optimised before '" + k.name +
+                                         "' (controllers run in the order of their names)");
+    for (std::size_t i = 0; i < index; ++i)
+      if (s.controllers[i].name == k.warm_start_from && s.controllers[i].layout.rows != k.layout.rows)
+        c.fail(p + ".warm_start_from", "controller '" + k.warm_start_from + "' has another number of rows");
+  }
+  k.warm_start_sigma = s.cmaes.initial_sigma;
+  if (c.has(p + ".warm_start_sigma")) {
+    if (k.warm_start_from.empty()) c.fail(p + ".warm_start_sigma", "needs warm_start_from");
+    k.warm_start_sigma = r.number(p + ".warm_start_sigma", std::nullopt, 0.0, 1.0, true);
+  }
+  const int n = k.layout.dimension();
+  if (method == "sa") {
+    SimulatedAnnealingSettings sa = s.sa;
+    if (k.max_evaluations > 0) sa.max_evaluations = k.max_evaluations;
+    sa.speculation = std::max(1, s.sa_speculation);
+    require_valid(c, sa, n);
+  }
+  if (method == "cmaes") {
+    CmaesSettings cm = s.cmaes;
+    if (k.max_evaluations > 0) cm.max_evaluations = k.max_evaluations;
+    require_valid(c, cm, n, {{"max_evaluations", p + ".max_evaluations"}});
+    if (!k.warm_start_from.empty()) {
+      cm.initial_sigma = k.warm_start_sigma;
+      require_valid(c, cm, n, {{"max_evaluations", p + ".max_evaluations"}, {"initial_sigma", p + ".warm_start_sigma"}});
+    }
+  }
+}
+
 StudyConfig read_study_config(const Config& c, const MuscleRegistry& registry) {
   StudyConfig s;
   Reader r(c, s.effective);
@@ -344,11 +399,9 @@ StudyConfig read_study_config(const Config& c, const MuscleRegistry& registry) {
     }
   }
   s.sa = read_sa_settings(c);
+  s.sa_speculation = static_cast<int>(r.integer("sa.speculation", 0, 0, 100000));
   s.cmaes = read_cmaes_settings(c);
-  for (const auto& k : s.controllers) {
-    if (s.optimiser == "sa") require_valid(c, s.sa, k.layout.dimension());
-    if (s.optimiser == "cmaes") require_valid(c, s.cmaes, k.layout.dimension());
-  }
+  for (std::size_t i = 0; i < s.controllers.size(); ++i) read_controller_run(r, s, i);
   if (s.optimiser == "sa") r.put("sa", toml::table{{"initial_temperature", s.sa.initial_temperature}, {"rt", s.sa.rt},
                                                    {"ns", s.sa.ns}, {"nt", s.sa.nt}, {"min_temperature", s.sa.min_temperature},
                                                    {"max_evaluations", static_cast<int64_t>(s.sa.max_evaluations)},

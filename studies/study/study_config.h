@@ -57,6 +57,17 @@ struct StudyController {
   GainLayout layout;
   Eigen::VectorXd lower, upper, start;      // per parameter
   Eigen::MatrixXd fixed_gains_start;        // start gain matrix (from [optimiser] start_from), or empty
+  // The controller's own run (docs/study.md, "Runs"); empty / 0: the study's.
+  std::string method;                       // "sa" | "cmaes" | "none"
+  std::vector<std::uint64_t> seeds;
+  long max_evaluations = 0;                 // of its method
+  std::map<std::string, double> weights;    // its cost
+  // Start from the best run of this earlier controller (its gains projected
+  // onto this layout, clipped to the bounds); CMA-ES then starts with
+  // sigma = warm_start_sigma (fraction of each range).
+  std::string warm_start_from;
+  double warm_start_sigma = 0.0;
+  std::string problem_name;                 // "": the study's own description
 };
 
 // The arm: one of the arms of `fesarm simulate`.
@@ -80,6 +91,7 @@ struct StudyConfig {
   std::vector<std::uint64_t> seeds{1};
   int threads = 2;
   SimulatedAnnealingSettings sa;
+  int sa_speculation = 0;                   // SA trials at once; 0: enough for every worker
   CmaesSettings cmaes;
   std::vector<StudyTest> tests;
   bool make_figures = true;

@@ -1,6 +1,7 @@
 #include "studies/study/study_trials.h"
 
-#include "optimisation/parallel.h"
+#include "engine/atomic_file.h"
+#include "engine/trajectory.h"
 #include "optimisation/random.h"
 
 namespace fesarm {
@@ -67,15 +68,18 @@ StudyTrial run_study_trial(const StudyArm& arm, const PreparedArm& prepared, con
   return t;
 }
 
-std::vector<StudyTrial> run_study_trials(const StudyArm& arm, const PreparedArm& prepared,
-                                         const MuscleRegistry& registry, const Eigen::MatrixXd& G,
-                                         const std::vector<StudyTask>& tasks, const TrialSettings& settings,
-                                         int threads) {
-  std::vector<StudyTrial> out(tasks.size());
-  parallel_for(tasks.size(), threads, [&](std::size_t i) {
-    out[i] = run_study_trial(arm, prepared, registry, G, tasks[i], i, settings);
-  });
-  return out;
+void record_study_movement(const StudyArm& arm, const PreparedArm& prepared, const MuscleRegistry& registry,
+                           const Eigen::MatrixXd& G, const StudyTask& task, const TrialSettings& settings,
+                           const std::string& csv_path) {
+  const std::shared_ptr<const Model> model =
+      arm.model == "jagodnik2010"
+          ? build_model(make_jagodnik2010_arm(prepared.jagodnik.front(), registry))
+          : build_model(make_holzbaur2005_spec(prepared.holzbaur, registry, arm.holzbaur.muscle.model,
+                                               arm.holzbaur.muscle.constants));
+  TrajectoryRecorder rec(*model);
+  run_study_trial(arm, prepared, registry, G, task, 0, settings, &rec);
+  write_file_atomically(csv_path, to_csv(rec.trajectory()));
 }
+
 
 }  // namespace fesarm

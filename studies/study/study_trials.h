@@ -1,9 +1,9 @@
 #pragma once
 // The movements of a scripted study: the arm of its config under a test's
-// perturbation, one movement per task, in parallel over tasks
-// (deterministic for any thread count: each movement builds its own model
-// and writes only its own slot).
+// perturbation, one movement per task (each builds its own model, so that
+// movements run in parallel: study_jobs.h).
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "studies/study/cost_terms.h"
@@ -28,9 +28,9 @@ TrialSettings trial_settings_for(const TrialSettings& base, const ArmPerturbatio
 StudyTrial run_study_trial(const StudyArm& arm, const PreparedArm& prepared, const MuscleRegistry& registry,
                            const Eigen::MatrixXd& G, const StudyTask& task, std::size_t i,
                            const TrialSettings& settings, SampleObserver* extra = nullptr);
-std::vector<StudyTrial> run_study_trials(const StudyArm& arm, const PreparedArm& prepared,
-                                         const MuscleRegistry& registry, const Eigen::MatrixXd& G,
-                                         const std::vector<StudyTask>& tasks, const TrialSettings& settings,
-                                         int threads);
+// Task `task` under G, its trajectory (the columns of `fesarm simulate`) written to `csv_path`.
+void record_study_movement(const StudyArm& arm, const PreparedArm& prepared, const MuscleRegistry& registry,
+                           const Eigen::MatrixXd& G, const StudyTask& task, const TrialSettings& settings,
+                           const std::string& csv_path);
 
 }  // namespace fesarm
