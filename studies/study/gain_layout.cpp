@@ -57,7 +57,9 @@ GainLayout jagodnik_layout(const std::string& name) {
   std::vector<bool> zero_coefficient(l.entries.size(), false);
   for (int k = 0; k < n; ++k) {
     const Eigen::MatrixXd Gk = gain_matrix(s, Eigen::VectorXd::Unit(n, k));
-    const Eigen::MatrixXd Gm = gain_matrix(s, -Eigen::VectorXd::Unit(n, k));
+    Eigen::VectorXd minus = Eigen::VectorXd::Zero(n);  // not -Unit: its other entries would be -0
+    minus[k] = -1.0;
+    const Eigen::MatrixXd Gm = gain_matrix(s, minus);
     for (int r = 0; r < l.rows; ++r)
       for (int c = 0; c < l.cols; ++c) {
         const auto i = static_cast<std::size_t>(r * l.cols + c);

@@ -309,7 +309,7 @@ void read_controller_run(Reader& r, StudyConfig& s, std::size_t index) {
     for (std::size_t i = 0; i < index; ++i) earlier = earlier || s.controllers[i].name == k.warm_start_from;
     if (!earlier)
       c.fail(p + ".warm_start_from", "must name a controller optimised before '" + k.name +
-                                         "' (controllers run in the order of their names)");
+                                         "' (controllers run in the order of study.controllers, default: by name)");
     for (std::size_t i = 0; i < index; ++i)
       if (s.controllers[i].name == k.warm_start_from && s.controllers[i].layout.rows != k.layout.rows)
         c.fail(p + ".warm_start_from", "controller '" + k.warm_start_from + "' has another number of rows");
@@ -353,8 +353,19 @@ StudyConfig read_study_config(const Config& c, const MuscleRegistry& registry) {
 
   s.training = read_tasks(r, "training", s.arm, nullptr);
 
-  const std::vector<std::string> names = c.keys_of("controllers");
-  if (names.empty()) c.fail("controllers", "needs at least one [controllers.NAME] table");
+  // study.controllers: the order the controllers run in (a warm start needs an earlier one).
+  const std::vector<std::string> controller_tables = c.keys_of("controllers");
+  if (controller_tables.empty()) c.fail("controllers", "needs at least one [controllers.NAME] table");
+  const std::vector<std::string> names = c.has("study.controllers") ? r.strings("study.controllers", std::nullopt) : controller_tables;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (std::find(controller_tables.begin(), controller_tables.end(), names[i]) == controller_tables.end())
+      c.fail("study.controllers", "'" + names[i] + "' has no [controllers." + names[i] + "] table");
+    if (std::find(names.begin(), names.begin() + static_cast<std::ptrdiff_t>(i), names[i]) != names.begin() + static_cast<std::ptrdiff_t>(i))
+      c.fail("study.controllers", "'" + names[i] + "' is listed twice");
+  }
+  for (const std::string& t : controller_tables)
+    if (std::find(names.begin(), names.end(), t) == names.end())
+      c.fail("controllers." + t, "is not listed in study.controllers");
   for (const std::string& name : names) s.controllers.push_back(read_controller(r, name, s, registry));
 
   // [cost]: weights of the named terms; default Jagodnik's eq. (4) with W = 0.05 N^-1.

@@ -2,6 +2,7 @@
 // layouts), task draws, cost terms, and strict config validation.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <fstream>
 #include <string>
 
@@ -158,4 +159,54 @@ TEST_CASE("study config: unknown key and bad values exit 2 naming file, key and 
   CHECK_THAT(err, Catch::Contains("test_tasks.count"));
   CHECK(run_study_text(std::string(kSmall) + "[training]\nkind = \"listed\"\nstart_deg = [[20, 20]]\ntarget_deg = [[80, 80], [20, 80]]\n", err) == 2);
   CHECK_THAT(err, Catch::Contains("training.target_deg"));
+}
+
+TEST_CASE("study config: a controller's own run keys and the run order are validated naming key and value",
+          "[study][bad-input][runs]") {
+  std::string err;
+  const std::string two = std::string(kSmall) + "[controllers.b]\nlayout = \"jagodnik2010_16\"\n";
+  CHECK(run_study_text(two + "warm_start_from = \"pd\"\n", err) == 2);  // "b" runs before "pd" by name
+  CHECK_THAT(err, Catch::Contains("controllers.b.warm_start_from") && Catch::Contains("pd") &&
+                      Catch::Contains("optimised before"));
+  CHECK(run_study_text(two + "warm_start_from = \"pd\"\n", err, "--set 'study.controllers=[\"pd\",\"b\"]'") == 0);
+  CHECK(run_study_text(two, err, "--set 'study.controllers=[\"pd\"]'") == 2);
+  CHECK_THAT(err, Catch::Contains("controllers.b") && Catch::Contains("not listed in study.controllers"));
+  CHECK(run_study_text(two, err, "--set 'study.controllers=[\"pd\",\"b\",\"pd\"]'") == 2);
+  CHECK_THAT(err, Catch::Contains("study.controllers") && Catch::Contains("listed twice"));
+  CHECK(run_study_text(two, err, "--set 'study.controllers=[\"pd\",\"c\"]'") == 2);
+  CHECK_THAT(err, Catch::Contains("study.controllers") && Catch::Contains("'c' has no [controllers.c] table"));
+  CHECK(run_study_text(two + "method = \"ga\"\n", err) == 2);
+  CHECK_THAT(err, Catch::Contains("controllers.b.method") && Catch::Contains("ga"));
+  CHECK(run_study_text(two + "warm_start_sigma = 0.1\n", err) == 2);
+  CHECK_THAT(err, Catch::Contains("controllers.b.warm_start_sigma") && Catch::Contains("needs warm_start_from"));
+  CHECK(run_study_text(two + "seeds = [1.5]\n", err) == 2);
+  CHECK_THAT(err, Catch::Contains("controllers.b.seeds") && Catch::Contains("whole numbers"));
+  CHECK(run_study_text(two + "cost.eror_deg = 1.0\n", err) == 2);
+  CHECK_THAT(err, Catch::Contains("controllers.b.cost.eror_deg"));
+  CHECK(run_study_text(two + "method = \"cmaes\"\nmax_evaluations = 0\n", err) == 2);
+  CHECK_THAT(err, Catch::Contains("controllers.b.max_evaluations") && Catch::Contains("0"));
+}
+
+TEST_CASE("Jagodnik layouts keep the structures' signed zeros: G and the projection bit for bit", "[study][layout]") {
+  for (const std::string s : {"24", "16", "2", "p1", "pid"}) {
+    const GainStructure g = gain_structure_from_string(s);
+    const GainLayout l = jagodnik_layout(s);
+    for (double sign : {1.0, -1.0}) {
+      Eigen::VectorXd p = Eigen::VectorXd::LinSpaced(parameter_count(g), 0.3, 1.1) * sign;
+      p[0] = sign > 0 ? -0.0 : 0.0;  // a zero gain of either sign
+      const Eigen::MatrixXd a = gain_matrix(g, p), b = gains(l, p);
+      REQUIRE(a.size() == b.size());
+      for (Eigen::Index i = 0; i < a.size(); ++i) {
+        INFO("structure " << s << " entry " << i << ": " << a.data()[i] << " vs " << b.data()[i] << ", p = " << p.transpose());
+        CHECK(std::signbit(a.data()[i]) == std::signbit(b.data()[i]));
+        CHECK(a.data()[i] == b.data()[i]);
+      }
+      const Eigen::VectorXd pa = parameters_from_gains(g, a), pb = parameters_from_gains(l, a);
+      for (Eigen::Index i = 0; i < pa.size(); ++i) {
+        INFO("structure " << s << " parameter " << i);
+        CHECK(pa[i] == pb[i]);
+        if (s == "24" || s == "16") CHECK(std::signbit(pa[i]) == std::signbit(pb[i]));
+      }
+    }
+  }
 }

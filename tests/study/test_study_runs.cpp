@@ -144,3 +144,57 @@ mass_scale = 0.5
   const std::string tests = fesarm::read_file(dir + "/out/tests.csv");
   CHECK(tests.find("pd,light,1,") != std::string::npos);
 }
+
+TEST_CASE("the protocol of fesarm jagodnik2010 as a study config: the same runs, checkpoints and Table 3/4",
+          "[study][jagodnik][runs]") {
+  // Structures in turn with a warm start, P-only, PID warm-started from the
+  // 2-parameter optimum, too-low W: configs/study_jagodnik2010_protocol.toml.
+  const std::string dir = fesarm::test::make_temp_dir("fesarm_study_protocol");
+  const std::string src = FESARM_SOURCE_DIR;
+  fesarm::write_file_atomically(dir + "/jag.toml", R"(
+[study]
+controllers = ["2", "16"]
+optimiser = "cmaes"
+seeds = [1]
+warm_start = true
+threads = 2
+[task]
+duration_s = 0.25
+[cmaes]
+max_evaluations = 12
+initial_sigma = 0.1
+[evaluation]
+tasks = 5
+[figures]
+extra_run_evaluations = 8
+plot = false
+)");
+  REQUIRE(run("jagodnik2010 " + dir + "/jag.toml --out " + dir + "/jag") == 0);
+  REQUIRE(run("study " + src + "/configs/study_jagodnik2010_protocol.toml --out " + dir + "/gen" +
+              " --set task.duration_s=0.25 --set cmaes.max_evaluations=12 --set test_tasks.count=5 --set study.plot=false"
+              " --set controllers.p_only.max_evaluations=8 --set controllers.pid.max_evaluations=8"
+              " --set controllers.low_weight.max_evaluations=8") == 0);
+  // Every optimiser state equal (the checkpoints differ only in the problem's name and so the checksum).
+  auto state = [](const std::string& path) {
+    std::istringstream in(fesarm::read_file(path));
+    std::string out;
+    for (std::string line; std::getline(in, line);)
+      if (line.rfind("fingerprint.problem_name", 0) != 0 && line.rfind("checksum", 0) != 0) out += line + "\n";
+    return out;
+  };
+  for (const char* run : {"2_cmaes_seed1", "16_cmaes_seed1", "p_only_cmaes_seed1", "pid_cmaes_seed1",
+                          "low_weight_cmaes_seed1"}) {
+    INFO(run);
+    const std::string a = state(dir + "/jag/checkpoints/" + run + ".ckpt");
+    CHECK(a.find("state.best_x") != std::string::npos);
+    CHECK(a == state(dir + "/gen/checkpoints/" + run + ".ckpt"));
+  }
+  // Table 3 and 4 of the structures, bit for bit.
+  const auto a = results(dir + "/jag"), b = results(dir + "/gen");
+  REQUIRE(a.size() == 2 * (3 + 4 * 4));
+  for (const auto& [key, v] : a) {
+    INFO(key);
+    REQUIRE(b.count(key));
+    CHECK((std::isnan(v) ? std::isnan(b.at(key)) : b.at(key) == v));
+  }
+}
