@@ -7,7 +7,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include <stdlib.h>
 #include <sys/wait.h>
@@ -124,4 +126,43 @@ TEST_CASE("the study resumes after kill -9, SIGTERM and SIGINT with identical re
   CHECK(fesarm::test::exit_code(cmd) == 2);
   CHECK_THAT(fesarm::read_file(dir + "/err.txt"), Catch::Contains("different problem") && Catch::Contains("fl_width"));
   fs::remove_all(dir);
+}
+
+TEST_CASE("the committed checkpoints resume to the committed runs and gains", "[jagodnik][resume][committed]") {
+  // studies/results/jagodnik2010/{sa,cmaes}: every optimisation finished;
+  // re-running the command on copies of problem.toml and checkpoints/ must
+  // take each run as stored (the problem, checkpoint names, start points and
+  // settings the study derives from the config are unchanged), for the
+  // structures and the Discussion's extra runs alike. One evaluation task
+  // keeps Table 4 short (it does not enter problem.toml).
+  const std::string src = FESARM_SOURCE_DIR;
+  for (const std::string which : {"sa", "cmaes"}) {
+    const std::string committed = src + "/studies/results/jagodnik2010/" + which;
+    const std::string out = make_tmp() + "/" + which;
+    fs::create_directories(out);
+    fs::copy(committed + "/checkpoints", out + "/checkpoints");
+    fs::copy_file(committed + "/problem.toml", out + "/problem.toml");
+    const std::string config = src + (which == "sa" ? "/configs/jagodnik2010_full.toml" : "/configs/jagodnik2010_cmaes.toml");
+    INFO(which);
+    REQUIRE(fesarm::test::exit_code(std::string(FESARM_BINARY) + " jagodnik2010 " + config + " --out " + out +
+                                    " --set evaluation.tasks=1 --set figures.plot=false > " + out + ".log 2>&1") == 0);
+    // optimisation_runs.csv without the session columns (evaluations made now, resumed, wall time).
+    auto runs = [](const std::string& path) {
+      std::istringstream in(fesarm::read_file(path));
+      std::string out;
+      for (std::string line; std::getline(in, line);) {
+        std::vector<std::string> f;
+        std::istringstream fields(line);
+        for (std::string x; std::getline(fields, x, ',');) f.push_back(x);
+        REQUIRE(f.size() == 10);
+        out += f[0] + "," + f[1] + "," + f[2] + "," + f[3] + "," + f[4] + "," + f[7] + "," + f[9] + "\n";
+      }
+      return out;
+    };
+    CHECK(runs(out + "/optimisation_runs.csv") == runs(committed + "/optimisation_runs.csv"));
+    CHECK(fesarm::read_file(out + "/gains.csv") == fesarm::read_file(committed + "/gains.csv"));
+    CHECK(fesarm::read_file(out + "/seed_agreement.csv") == fesarm::read_file(committed + "/seed_agreement.csv"));
+    // No optimisation ran again: every run and extra run was finished.
+    CHECK_THAT(fesarm::read_file(out + "/optimisation_runs.csv"), !Catch::Contains(",false,"));
+  }
 }
