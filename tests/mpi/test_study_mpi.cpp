@@ -340,3 +340,39 @@ TEST_CASE("MPI: fesarm_liao's stability map is the same on one process and on 2 
   fs::remove_all(dir);
 }
 #endif
+
+TEST_CASE("MPI: fesarm study on 2 ranks gives the outputs of one process", "[mpi][study]") {
+  if (!have_mpi()) return;
+  // The generic study's movements are the same jobs (studies/study/study_jobs.h).
+  const std::string dir = fesarm::test::make_temp_dir("fesarm_mpi_study");
+  std::ofstream(dir + "/study.toml") << R"(
+[arm]
+model = "jagodnik2010"
+[task]
+duration_s = 0.1
+[controllers.pd]
+layout = "jagodnik2010_2"
+start = [1.0, 0.2]
+[optimiser]
+method = "cmaes"
+threads = 1
+[cmaes]
+max_evaluations = 12
+[test_tasks]
+kind = "random"
+count = 3
+[tests.weak]
+strength_random = [0.5, 1.0]
+[study]
+plot = false
+)";
+  const std::string one = std::string(FESARM_BINARY) + " study " + dir + "/study.toml --out ";
+  REQUIRE(fesarm::test::exit_code(one + dir + "/one > " + dir + "/one.log 2>&1") == 0);
+  REQUIRE(fesarm::test::exit_code(mpirun(2) + one + dir + "/two > " + dir + "/two.log 2>&1") == 0);
+  for (const char* f : {"training.csv", "tests.csv", "results_exact.csv", "gains.csv", "movement_pd.csv"}) {
+    INFO(f);
+    CHECK(fesarm::read_file(dir + "/one/" + f) == fesarm::read_file(dir + "/two/" + f));
+  }
+  CHECK_THAT(fesarm::read_file(dir + "/two.log"), Catch::Contains("movements spread over 2 workers"));
+  fs::remove_all(dir);
+}
