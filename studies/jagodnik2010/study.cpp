@@ -9,9 +9,7 @@
 #include <sstream>
 
 #include "engine/atomic_file.h"
-#include "engine/trajectory.h"
 #include "optimisation/process_group.h"
-#include "optimisation/random.h"
 #include "studies/jagodnik2010/controller_structure.h"
 #include "studies/jagodnik2010/paper_values.h"
 #include "studies/jagodnik2010/reach_config.h"

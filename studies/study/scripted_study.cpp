@@ -7,7 +7,6 @@
 #include <sstream>
 
 #include "engine/atomic_file.h"
-#include "engine/trajectory.h"
 #include "studies/output_directory.h"
 #include "studies/plot_script.h"
 #include "studies/problem_file.h"
