@@ -128,7 +128,6 @@ Jagodnik2010StudyConfig read_jagodnik2010_study_config(const Config& c, const Mu
 
 namespace {
 
-
 std::string num(double v, int prec = 4) {
   if (!std::isfinite(v)) return "nan";
   char buf[48];

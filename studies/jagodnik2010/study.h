@@ -5,7 +5,9 @@
 // evaluate each optimised controller on random tasks (generality,
 // robustness, added friction, doubled mass: Table 4); record Fig. 4 and the
 // Discussion's comparisons; write tables, figures and a report.
-// Config schema: docs/jagodnik2010.md.
+// Config schema: docs/jagodnik2010.md. A front end of the generic study: the
+// config is translated (study_translation.h) and every movement, run and
+// cost is computed by studies/study/ (docs/study.md).
 #include <cstdint>
 #include <string>
 #include <vector>
