@@ -14,6 +14,7 @@ add_library(fesarm_studies STATIC
   jagodnik2010/trial_message.cpp
   jagodnik2010/study_translation.cpp
   jagodnik2010/seed_agreement.cpp
+  study/seed_agreement.cpp
   jagodnik2010/study.cpp
   optimiser_config.cpp
   problem_file.cpp

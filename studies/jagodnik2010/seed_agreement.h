@@ -1,51 +1,18 @@
 #pragma once
-// Do the optimisation runs of one controller structure agree? Jagodnik 2010
-// §2.3.1 runs simulated annealing twice per structure, from different seeds, to
-// check that the optimum found is global: two runs that end at the same cost
-// with the same gains found one optimum, not two local ones.
-#include <cstdint>
+// The seed agreement of the Jagodnik 2010 study (§2.3.1, §3.1): the generic
+// comparison of runs (studies/study/seed_agreement.h) beside the paper's
+// largest gain difference.
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
+#include "studies/study/seed_agreement.h"
 
 namespace fesarm {
-
-// One finished optimisation run, as the study reports it.
-struct SeedRun {
-  std::string controller;   // "2", "16" or "24"
-  std::uint64_t seed = 0;
-  double cost = 0.0;        // eq. (4) on the training tasks
-  Eigen::MatrixXd gains;    // 6×4 gain matrix G
-};
-
-// A run compared with the best (lowest-cost) run of the same controller.
-struct SeedAgreement {
-  std::string controller;
-  std::uint64_t seed = 0;
-  bool is_best = false;
-  double cost = 0.0;
-  double cost_above_best_relative = 0.0;  // (cost − best) / best, ≥ 0
-  double max_gain_difference = 0.0;       // max |G − G_best| over all entries
-  double gain_difference_relative = 0.0;  // ‖G − G_best‖_F / ‖G_best‖_F
-  // The paper's §3.1 measure: the largest difference between corresponding
-  // gains, max |G_ij − G_best,ij| / |G_best,ij| × 100, over the entries not
-  // zero in both (structural zeros of the 16- and 2-parameter structures are
-  // skipped). The paper does not define it further; infinite if G_best,ij = 0
-  // where G_ij is not.
-  double largest_gain_difference_percent = 0.0;
-};
-
-// One row per run, in the order given. Throws std::invalid_argument if two
-// runs of a controller have gain matrices of different sizes.
-std::vector<SeedAgreement> seed_agreement(const std::vector<SeedRun>& runs);
 
 // Markdown table of the rows of controllers with two or more runs, beside the
 // paper's §3.1 value, and a sentence per run; empty if no controller has two runs.
 std::string seed_agreement_markdown(const std::vector<SeedAgreement>& rows);
-
-// CSV: controller,seed,best,cost,cost_above_best_relative,max_gain_difference,
-// gain_difference_relative,largest_gain_difference_percent,paper_largest_gain_difference_percent
+// seed_agreement_table with the column paper_largest_gain_difference_percent.
 std::string seed_agreement_csv(const std::vector<SeedAgreement>& rows);
 
 }  // namespace fesarm

@@ -11,6 +11,7 @@
 #include "studies/plot_script.h"
 #include "studies/problem_file.h"
 #include "studies/stop_signal.h"
+#include "studies/study/seed_agreement.h"
 #include "studies/study/study_optimisation.h"
 #include "studies/study/study_ranks.h"
 #include "studies/version.h"
@@ -134,6 +135,11 @@ int run_study(const std::string& config_path, const std::string& out_dir, const 
   write_file_atomically((out / "optimisation_runs.csv").string(), runs_csv);
   std::vector<OptimisationRun> best;
   for (const StudyController& k : cfg.controllers) best.push_back(*best_run(runs, k.name));
+  {  // every run against the best run of its controller (Jagodnik 2010 §2.3.1)
+    std::vector<SeedRun> seed_runs;
+    for (const OptimisationRun& r : runs) seed_runs.push_back({r.controller, r.seed, r.cost, r.gains});
+    write_file_atomically((out / "seed_agreement.csv").string(), seed_agreement_table(seed_agreement(seed_runs)));
+  }
   // 2. The best controllers on the training tasks (Jagodnik's Table 3).
   std::string results = "controller,test,quantity,value\n";
   auto result = [&results](const std::string& k, const std::string& t, const std::string& q, double v) {

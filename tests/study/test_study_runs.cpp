@@ -155,7 +155,7 @@ TEST_CASE("the protocol of fesarm jagodnik2010 as a study config: the same runs,
 [study]
 controllers = ["2", "16"]
 optimiser = "cmaes"
-seeds = [1]
+seeds = [1, 2]
 warm_start = true
 threads = 2
 [task]
@@ -173,7 +173,7 @@ plot = false
   REQUIRE(run("study " + src + "/configs/study_jagodnik2010_protocol.toml --out " + dir + "/gen" +
               " --set task.duration_s=0.25 --set cmaes.max_evaluations=12 --set test_tasks.count=5 --set study.plot=false"
               " --set controllers.p_only.max_evaluations=8 --set controllers.pid.max_evaluations=8"
-              " --set controllers.low_weight.max_evaluations=8") == 0);
+              " --set controllers.low_weight.max_evaluations=8 --set optimiser.seeds=[1,2]") == 0);
   // Every optimiser state equal (the checkpoints differ only in the problem's name and so the checksum).
   auto state = [](const std::string& path) {
     std::istringstream in(fesarm::read_file(path));
@@ -182,13 +182,24 @@ plot = false
       if (line.rfind("fingerprint.problem_name", 0) != 0 && line.rfind("checksum", 0) != 0) out += line + "\n";
     return out;
   };
-  for (const char* run : {"2_cmaes_seed1", "16_cmaes_seed1", "p_only_cmaes_seed1", "pid_cmaes_seed1",
-                          "low_weight_cmaes_seed1"}) {
+  for (const char* run : {"2_cmaes_seed1", "2_cmaes_seed2", "16_cmaes_seed1", "16_cmaes_seed2", "p_only_cmaes_seed1",
+                          "pid_cmaes_seed1", "low_weight_cmaes_seed1"}) {
     INFO(run);
     const std::string a = state(dir + "/jag/checkpoints/" + run + ".ckpt");
     CHECK(a.find("state.best_x") != std::string::npos);
     CHECK(a == state(dir + "/gen/checkpoints/" + run + ".ckpt"));
   }
+  // Seed agreement of the structures: the same rows (the built-in one adds the paper's column).
+  auto rows = [](const std::string& path, bool drop_last) {
+    std::istringstream in(fesarm::read_file(path));
+    std::string out;
+    for (std::string line; std::getline(in, line);)
+      if (line.rfind("2,", 0) == 0 || line.rfind("16,", 0) == 0)
+        out += (drop_last ? line.substr(0, line.rfind(',')) : line) + "\n";
+    return out;
+  };
+  CHECK(rows(dir + "/jag/seed_agreement.csv", true).size() > 40);
+  CHECK(rows(dir + "/jag/seed_agreement.csv", true) == rows(dir + "/gen/seed_agreement.csv", false));
   // Table 3 and 4 of the structures, bit for bit.
   const auto a = results(dir + "/jag"), b = results(dir + "/gen");
   REQUIRE(a.size() == 2 * (3 + 4 * 4));
