@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <sstream>
 
 #include "engine/atomic_file.h"
@@ -38,7 +39,7 @@ std::string num(double v, int prec = 4) {
 // optimiser's stop rules, threads, tests and report.
 std::string problem_definition(const StudyConfig& cfg) {
   toml::table t = cfg.effective;
-  for (const char* k : {"study", "tests", "test_tasks", "sa", "cmaes"}) t.erase(k);
+  for (const char* k : {"study", "tests", "test_tasks", "sa", "cmaes", "reference"}) t.erase(k);
   if (auto* o = t["optimiser"].as_table()) {
     o->erase("seeds");
     o->erase("threads");
@@ -63,6 +64,29 @@ std::string terms_row(const std::map<std::string, double>& terms) {
   std::string r;
   for (const char* t : kCostTermNames) r += "," + exact(terms.at(t));
   return r;
+}
+
+// [reference]: each value beside the study's (reference.csv and a report
+// section; with study.reference_tolerance_percent, met or missed). "" if none.
+std::string reference_table(const StudyConfig& cfg, const std::map<std::string, double>& results, const fs::path& out) {
+  if (cfg.references.empty()) return "";
+  std::string csv = "controller,test,quantity,reference,study,difference_percent";
+  const bool judged = cfg.reference_tolerance_percent > 0.0;
+  csv += judged ? ",met\n" : "\n";
+  std::string md = "## Reference values\n\n| controller | test | quantity | reference | study | difference |" +
+                   std::string(judged ? " within ±" + num(cfg.reference_tolerance_percent, 1) + " % |" : "") +
+                   "\n|---|---|---|---|---|---|" + (judged ? "---|" : "") + "\n";
+  for (const StudyReference& r : cfg.references) {
+    const double v = results.at(r.controller + "," + r.test + "," + r.quantity);
+    const double d = r.value != 0.0 ? 100.0 * (v - r.value) / r.value : std::nan("");
+    const bool met = std::isfinite(d) ? std::fabs(d) <= cfg.reference_tolerance_percent : v == r.value;
+    csv += r.controller + "," + r.test + "," + r.quantity + "," + exact(r.value) + "," + exact(v) + "," + exact(d) +
+           (judged ? std::string(",") + (met ? "true" : "false") : "") + "\n";
+    md += "| " + r.controller + " | " + r.test + " | " + r.quantity + " | " + num(r.value, 3) + " | " + num(v, 3) +
+          " | " + num(d, 1) + " % |" + (judged ? std::string(met ? " **met** |" : " **missed** |") : "") + "\n";
+  }
+  write_file_atomically((out / "reference.csv").string(), csv);
+  return md + "\n";
 }
 
 }  // namespace
@@ -142,8 +166,10 @@ int run_study(const std::string& config_path, const std::string& out_dir, const 
   }
   // 2. The best controllers on the training tasks (Jagodnik's Table 3).
   std::string results = "controller,test,quantity,value\n";
-  auto result = [&results](const std::string& k, const std::string& t, const std::string& q, double v) {
+  std::map<std::string, double> by_key;  // "controller,test,quantity"
+  auto result = [&results, &by_key](const std::string& k, const std::string& t, const std::string& q, double v) {
     results += k + "," + t + "," + q + "," + exact(v) + "\n";
+    by_key[k + "," + t + "," + q] = v;
   };
   std::string t3csv = "controller,cost" + terms_header() + "\n";
   std::string t3md = "| controller | parameters | cost |";
@@ -217,6 +243,7 @@ int run_study(const std::string& config_path, const std::string& out_dir, const 
     }
   write_file_atomically((out / "tests.csv").string(), t4csv);
   write_file_atomically((out / "results_exact.csv").string(), results);
+  const std::string reference_md = reference_table(cfg, by_key, out);
 
   // 4. Time series and figures.
   for (const OptimisationRun& b : best)
@@ -249,7 +276,7 @@ int run_study(const std::string& config_path, const std::string& out_dir, const 
       << (cfg.tests.empty() ? std::string("(none)\n") : t4md)
       << "\nMean error and effort are means over the trials of eq. (5)/(6); SS error is the mean over successful trials; "
          "the last three columns are the cost terms final_error_deg, peak_activation and time_in_band (`tests.csv`).\n\n"
-      << "## Figures\n\n![movements](movements.png)\n\n![tests](tests.png)\n" << figures_note;
+      << reference_md << "## Figures\n\n![movements](movements.png)\n\n![tests](tests.png)\n" << figures_note;
   write_file_atomically((out / "report.md").string(), rep.str());
   std::printf("%s\n%s\nreport: %s\n", t3md.c_str(), t4md.c_str(), (out / "report.md").c_str());
   return 0;

@@ -446,6 +446,29 @@ StudyConfig read_study_config(const Config& c, const MuscleRegistry& registry) {
     if (!listed) c.fail("tests." + t, "is not listed in study.tests");
   }
   s.make_figures = r.boolean("study.plot", true);
+  // [reference.CONTROLLER.TEST] QUANTITY = value: compared in reference.csv and the report.
+  for (const std::string& k : c.keys_of("reference")) {
+    if (std::none_of(s.controllers.begin(), s.controllers.end(), [&](const StudyController& x) { return x.name == k; }))
+      c.fail("reference." + k, "names no [controllers." + k + "] table");
+    for (const std::string& t : c.keys_of("reference." + k)) {
+      const bool training = t == "training";
+      if (!training && std::none_of(s.tests.begin(), s.tests.end(), [&](const StudyTest& x) { return x.name == t; }))
+        c.fail("reference." + k + "." + t, "is neither \"training\" nor one of the tests");
+      const std::vector<std::string> quantities =
+          training ? std::vector<std::string>{"cost", "error_deg", "effort_N"}
+                   : std::vector<std::string>{"mean_error_deg", "mean_ss_error_deg", "mean_effort_N", "failed"};
+      for (const std::string& q : c.keys_of("reference." + k + "." + t)) {
+        const std::string key = "reference." + k + "." + t + "." + q;
+        if (std::find(quantities.begin(), quantities.end(), q) == quantities.end()) {
+          std::string list;
+          for (const auto& x : quantities) list += (list.empty() ? "" : ", ") + x;
+          c.fail(key, "is not a quantity of " + std::string(training ? "the training tasks" : "a test") + " (" + list + ")");
+        }
+        s.references.push_back({k, t, q, r.number(key, std::nullopt, -1e12, 1e12)});
+      }
+    }
+  }
+  s.reference_tolerance_percent = r.number("study.reference_tolerance_percent", 0.0, 0.0, 1e6);
   c.reject_unknown();
   return s;
 }

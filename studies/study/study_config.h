@@ -80,6 +80,12 @@ struct StudyArm {
   std::vector<std::string> coordinate_names, muscle_names;
 };
 
+// A value to compare a result with (a paper's table): reference.CONTROLLER.TEST.QUANTITY.
+struct StudyReference {
+  std::string controller, test, quantity;   // test "training" or a test's name
+  double value = 0.0;
+};
+
 struct StudyConfig {
   StudyArm arm;
   TrialSettings trial;
@@ -95,6 +101,8 @@ struct StudyConfig {
   CmaesSettings cmaes;
   std::vector<StudyTest> tests;
   bool make_figures = true;
+  std::vector<StudyReference> references;   // [reference]
+  double reference_tolerance_percent = 0.0; // study.reference_tolerance_percent; 0: no met/missed
   toml::table effective;                    // every key with its value in force
 };
 

@@ -210,3 +210,30 @@ TEST_CASE("Jagodnik layouts keep the structures' signed zeros: G and the project
     }
   }
 }
+
+TEST_CASE("reference values: compared in reference.csv with met/missed; a bad reference names its key",
+          "[study][reference][bad-input]") {
+  std::string err;
+  const std::string cfg = std::string(kSmall) + "reference_tolerance_percent = 5\n[reference.pd.training]\ncost = 14.5\n";
+  CHECK(run_study_text(cfg + "effort = 3\n", err) == 2);
+  CHECK_THAT(err, Catch::Contains("reference.pd.training.effort") && Catch::Contains("effort_N"));
+  CHECK(run_study_text(cfg + "[reference.pid.training]\ncost = 1\n", err) == 2);
+  CHECK_THAT(err, Catch::Contains("reference.pid") && Catch::Contains("no [controllers.pid]"));
+  CHECK(run_study_text(cfg + "[reference.pd.walk]\nmean_error_deg = 1\n", err) == 2);
+  CHECK_THAT(err, Catch::Contains("reference.pd.walk") && Catch::Contains("training"));
+  // A run: the study's value from results_exact.csv beside the reference, judged.
+  const std::string dir = fesarm::test::make_temp_dir("fesarm_study_ref");
+  write_file_atomically(dir + "/ok.toml", cfg);
+  REQUIRE(fesarm::test::exit_code(std::string(FESARM_BINARY) + " study " + dir + "/ok.toml --out " + dir +
+                                  "/out > /dev/null 2>&1") == 0);
+  const std::string results = read_file(dir + "/out/results_exact.csv");
+  const auto at = results.find("pd,training,cost,");
+  REQUIRE(at != std::string::npos);
+  const std::string value = results.substr(at + 17, results.find('\n', at) - at - 17);
+  const double v = std::stod(value), d = 100.0 * (v - 14.5) / 14.5;
+  const std::string ref = read_file(dir + "/out/reference.csv");
+  CHECK_THAT(ref, Catch::StartsWith("controller,test,quantity,reference,study,difference_percent,met\n"));
+  CHECK_THAT(ref, Catch::Contains("pd,training,cost,14.5," + value + ","));
+  CHECK_THAT(ref, Catch::EndsWith(std::string(std::fabs(d) <= 5 ? "true" : "false") + "\n"));
+  CHECK_THAT(read_file(dir + "/out/report.md"), Catch::Contains("## Reference values"));
+}
