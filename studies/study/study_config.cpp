@@ -1,5 +1,6 @@
 #include "studies/study/study_config.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -282,6 +283,60 @@ std::vector<StudyTask> draw_tasks(int n, std::uint64_t seed, const Eigen::Vector
   return tasks;
 }
 
+
+// A controller's own run (docs/study.md, "Runs"): method, seeds, budget,
+// cost and warm start; only the keys given are written to the effective config.
+void read_controller_run(Reader& r, StudyConfig& s, std::size_t index) {
+  const Config& c = r.config();
+  StudyController& k = s.controllers[index];
+  const std::string p = "controllers." + k.name;
+  if (c.has(p + ".method")) k.method = r.string(p + ".method", std::nullopt, {"sa", "cmaes", "none"});
+  const std::string method = k.method.empty() ? s.optimiser : k.method;
+  if (c.has(p + ".seeds"))
+    for (double seed : r.numbers(p + ".seeds", std::nullopt, 0, 0, 1e15)) {
+      if (seed != std::floor(seed)) c.fail(p + ".seeds", "seeds must be whole numbers");
+      k.seeds.push_back(static_cast<std::uint64_t>(seed));
+    }
+  if (c.has(p + ".max_evaluations")) k.max_evaluations = r.integer(p + ".max_evaluations", std::nullopt, 1, 1L << 40);
+  for (const char* term : kCostTermNames) {
+    const std::string key = p + ".cost." + term;
+    if (c.has(key)) k.weights[term] = r.number(key, std::nullopt, -1e6, 1e6);
+  }
+  c.keys_of(p + ".cost");  // any other key is reported by reject_unknown
+  if (c.has(p + ".warm_start_from")) {
+    k.warm_start_from = r.string(p + ".warm_start_from", std::nullopt);
+    bool earlier = false;
+    for (std::size_t i = 0; i < index; ++i) earlier = earlier || s.controllers[i].name == k.warm_start_from;
+    if (!earlier)
+      c.fail(p + ".warm_start_from", "must name a controller optimised before '" + k.name +
+                                         "' (controllers run in the order of study.controllers, default: by name)");
+    for (std::size_t i = 0; i < index; ++i)
+      if (s.controllers[i].name == k.warm_start_from && s.controllers[i].layout.rows != k.layout.rows)
+        c.fail(p + ".warm_start_from", "controller '" + k.warm_start_from + "' has another number of rows");
+  }
+  k.warm_start_sigma = s.cmaes.initial_sigma;
+  if (c.has(p + ".warm_start_sigma")) {
+    if (k.warm_start_from.empty()) c.fail(p + ".warm_start_sigma", "needs warm_start_from");
+    k.warm_start_sigma = r.number(p + ".warm_start_sigma", std::nullopt, 0.0, 1.0, true);
+  }
+  const int n = k.layout.dimension();
+  if (method == "sa") {
+    SimulatedAnnealingSettings sa = s.sa;
+    if (k.max_evaluations > 0) sa.max_evaluations = k.max_evaluations;
+    sa.speculation = std::max(1, s.sa_speculation);
+    require_valid(c, sa, n);
+  }
+  if (method == "cmaes") {
+    CmaesSettings cm = s.cmaes;
+    if (k.max_evaluations > 0) cm.max_evaluations = k.max_evaluations;
+    require_valid(c, cm, n, {{"max_evaluations", p + ".max_evaluations"}});
+    if (!k.warm_start_from.empty()) {
+      cm.initial_sigma = k.warm_start_sigma;
+      require_valid(c, cm, n, {{"max_evaluations", p + ".max_evaluations"}, {"initial_sigma", p + ".warm_start_sigma"}});
+    }
+  }
+}
+
 StudyConfig read_study_config(const Config& c, const MuscleRegistry& registry) {
   StudyConfig s;
   Reader r(c, s.effective);
@@ -298,8 +353,19 @@ StudyConfig read_study_config(const Config& c, const MuscleRegistry& registry) {
 
   s.training = read_tasks(r, "training", s.arm, nullptr);
 
-  const std::vector<std::string> names = c.keys_of("controllers");
-  if (names.empty()) c.fail("controllers", "needs at least one [controllers.NAME] table");
+  // study.controllers: the order the controllers run in (a warm start needs an earlier one).
+  const std::vector<std::string> controller_tables = c.keys_of("controllers");
+  if (controller_tables.empty()) c.fail("controllers", "needs at least one [controllers.NAME] table");
+  const std::vector<std::string> names = c.has("study.controllers") ? r.strings("study.controllers", std::nullopt) : controller_tables;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (std::find(controller_tables.begin(), controller_tables.end(), names[i]) == controller_tables.end())
+      c.fail("study.controllers", "'" + names[i] + "' has no [controllers." + names[i] + "] table");
+    if (std::find(names.begin(), names.begin() + static_cast<std::ptrdiff_t>(i), names[i]) != names.begin() + static_cast<std::ptrdiff_t>(i))
+      c.fail("study.controllers", "'" + names[i] + "' is listed twice");
+  }
+  for (const std::string& t : controller_tables)
+    if (std::find(names.begin(), names.end(), t) == names.end())
+      c.fail("controllers." + t, "is not listed in study.controllers");
   for (const std::string& name : names) s.controllers.push_back(read_controller(r, name, s, registry));
 
   // [cost]: weights of the named terms; default Jagodnik's eq. (4) with W = 0.05 N^-1.
@@ -344,11 +410,9 @@ StudyConfig read_study_config(const Config& c, const MuscleRegistry& registry) {
     }
   }
   s.sa = read_sa_settings(c);
+  s.sa_speculation = static_cast<int>(r.integer("sa.speculation", 0, 0, 100000));
   s.cmaes = read_cmaes_settings(c);
-  for (const auto& k : s.controllers) {
-    if (s.optimiser == "sa") require_valid(c, s.sa, k.layout.dimension());
-    if (s.optimiser == "cmaes") require_valid(c, s.cmaes, k.layout.dimension());
-  }
+  for (std::size_t i = 0; i < s.controllers.size(); ++i) read_controller_run(r, s, i);
   if (s.optimiser == "sa") r.put("sa", toml::table{{"initial_temperature", s.sa.initial_temperature}, {"rt", s.sa.rt},
                                                    {"ns", s.sa.ns}, {"nt", s.sa.nt}, {"min_temperature", s.sa.min_temperature},
                                                    {"max_evaluations", static_cast<int64_t>(s.sa.max_evaluations)},
@@ -382,6 +446,29 @@ StudyConfig read_study_config(const Config& c, const MuscleRegistry& registry) {
     if (!listed) c.fail("tests." + t, "is not listed in study.tests");
   }
   s.make_figures = r.boolean("study.plot", true);
+  // [reference.CONTROLLER.TEST] QUANTITY = value: compared in reference.csv and the report.
+  for (const std::string& k : c.keys_of("reference")) {
+    if (std::none_of(s.controllers.begin(), s.controllers.end(), [&](const StudyController& x) { return x.name == k; }))
+      c.fail("reference." + k, "names no [controllers." + k + "] table");
+    for (const std::string& t : c.keys_of("reference." + k)) {
+      const bool training = t == "training";
+      if (!training && std::none_of(s.tests.begin(), s.tests.end(), [&](const StudyTest& x) { return x.name == t; }))
+        c.fail("reference." + k + "." + t, "is neither \"training\" nor one of the tests");
+      const std::vector<std::string> quantities =
+          training ? std::vector<std::string>{"cost", "error_deg", "effort_N"}
+                   : std::vector<std::string>{"mean_error_deg", "mean_ss_error_deg", "mean_effort_N", "failed"};
+      for (const std::string& q : c.keys_of("reference." + k + "." + t)) {
+        const std::string key = "reference." + k + "." + t + "." + q;
+        if (std::find(quantities.begin(), quantities.end(), q) == quantities.end()) {
+          std::string list;
+          for (const auto& x : quantities) list += (list.empty() ? "" : ", ") + x;
+          c.fail(key, "is not a quantity of " + std::string(training ? "the training tasks" : "a test") + " (" + list + ")");
+        }
+        s.references.push_back({k, t, q, r.number(key, std::nullopt, -1e12, 1e12)});
+      }
+    }
+  }
+  s.reference_tolerance_percent = r.number("study.reference_tolerance_percent", 0.0, 0.0, 1e6);
   c.reject_unknown();
   return s;
 }
