@@ -71,7 +71,8 @@ int main(int argc, char** argv) {
   return fesarm::run_command_line("fesarm", app, argc, argv, [&]() -> int {
     if (*sim) return fesarm::run_simulate(config, out, sets, quiet);
     if (*jag) {
-      fesarm::StudyParts parts = study_shard.empty() ? fesarm::StudyParts{} : fesarm::parse_shard(study_shard);
+      fesarm::StudyParts parts;
+      if (!study_shard.empty()) parts.shard = fesarm::parse_shard_option(study_shard);
       parts.merge_dirs = study_merge;
       return fesarm::run_jagodnik2010_study(study_config, study_out, study_sets, command_line, parts);
     }

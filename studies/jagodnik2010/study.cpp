@@ -268,17 +268,6 @@ std::string problem_definition(const Jagodnik2010StudyConfig& cfg, const MuscleR
 
 }  // namespace
 
-StudyParts parse_shard(const std::string& text) {
-  StudyParts p;
-  char slash = 0;
-  std::istringstream in(text);
-  in.imbue(std::locale::classic());
-  if (!(in >> p.shard_index >> slash >> p.shard_count) || slash != '/' || !(in >> std::ws).eof() ||
-      p.shard_count < 1 || p.shard_index < 0 || p.shard_index >= p.shard_count)
-    throw BadInput("--shard '" + text + "': expected I/N with 0 <= I < N, e.g. --shard 0/6");
-  return p;
-}
-
 namespace {
 
 // --merge: the shard folders' finished checkpoints into out/checkpoints,
@@ -287,12 +276,9 @@ void merge_shards(const std::vector<std::string>& dirs, const fs::path& out, con
   fs::create_directories(out / "checkpoints");
   for (const std::string& d : dirs) {
     const fs::path dir(d);
-    if (!fs::exists(dir / "problem.toml") || !fs::is_directory(dir / "checkpoints"))
-      throw BadInput("--merge '" + d + "': not a shard folder of fesarm jagodnik2010 (no problem.toml and checkpoints/)");
-    if (read_file((dir / "problem.toml").string()) != problem)
-      throw BadInput("--merge '" + d + "': made for a different problem (its problem.toml differs from this config's)");
-    if (!fs::exists(dir / "shard_done.txt"))
-      throw BadInput("--merge '" + d + "': the shard has not finished (no shard_done.txt); re-run its command first");
+    if (!fs::is_directory(dir / "checkpoints"))
+      throw BadInput("--merge '" + d + "': not a shard folder of fesarm jagodnik2010 (no checkpoints/)");
+    check_shard_folder(d, problem, "fesarm jagodnik2010");
     for (const auto& e : fs::directory_iterator(dir / "checkpoints")) {
       if (e.path().extension() != ".ckpt") continue;
       const std::string text = read_file(e.path().string());
@@ -323,7 +309,7 @@ int run_jagodnik2010_study(const std::string& config_path, const std::string& ou
   cfg.trial.simulation.stop_requested = stop_signal_received;  // honoured inside a trial's integration
   const fs::path out(out_dir);
   out_directory.create();
-  const bool shard = parts.shard_count > 1;
+  const bool shard = parts.shard.count > 1;
   if (shard && cfg.warm_start)
     throw BadInput("--shard with study.warm_start = true: a structure starts from a smaller one's result, so the "
                    "runs are not independent; run without --shard or with warm_start = false");
@@ -347,8 +333,7 @@ int run_jagodnik2010_study(const std::string& config_path, const std::string& ou
   std::size_t run_index = 0;
   for (const std::string& c : cfg.controllers)
     for (std::uint64_t seed : cfg.seeds) {
-      if (shard && static_cast<int>(run_index++ % static_cast<std::size_t>(parts.shard_count)) != parts.shard_index)
-        continue;
+      if (shard && !parts.shard.takes(run_index++)) continue;
       runs.push_back(study.optimise(c, seed, runs));
       if (runs.back().interrupted) {
         std::fprintf(stderr, "interrupted: checkpoint written; re-run the same command to resume\n");
@@ -356,13 +341,13 @@ int run_jagodnik2010_study(const std::string& config_path, const std::string& ou
       }
     }
   if (shard) {
-    write_file_atomically((out / "shard_done.txt").string(), "shard " + std::to_string(parts.shard_index) + "/" +
-                                                                 std::to_string(parts.shard_count) + " of " +
+    write_file_atomically((out / "shard_done.txt").string(), "shard " + std::to_string(parts.shard.index) + "/" +
+                                                                 std::to_string(parts.shard.count) + " of " +
                                                                  config_path + ": " + std::to_string(runs.size()) +
                                                                  " optimisation run(s) done\n");
     std::fprintf(stderr, "shard %d/%d: %zu optimisation run(s) finished in %s/checkpoints; when every shard is done: "
                  "fesarm jagodnik2010 CONFIG --out FINAL --merge SHARD_DIR...\n",
-                 parts.shard_index, parts.shard_count, runs.size(), out.string().c_str());
+                 parts.shard.index, parts.shard.count, runs.size(), out.string().c_str());
     return kExitSuccess;
   }
   // Best run per controller; every run is compared with it in seed_agreement.csv.

@@ -1,4 +1,5 @@
 #pragma once
+#include "studies/shard_option.h"
 // The Jagodnik 2010 study end to end (`fesarm jagodnik2010 CONFIG --out DIR`):
 // optimise the PD gain structures on the 12 training tasks (eq. 4-6) with
 // simulated annealing (Goffe 1994) or CMA-ES, checkpointed and resumable;
@@ -66,11 +67,9 @@ Jagodnik2010StudyConfig read_jagodnik2010_study_config(const Config& config,
 // folders into the output folder and runs the whole study, which takes
 // every shard's result as stored (tables, gains, report as a single run).
 struct StudyParts {
-  int shard_index = 0, shard_count = 1;  // --shard I/N
-  std::vector<std::string> merge_dirs;   // --merge DIR...
+  ShardOption shard;                    // --shard I/N (studies/shard_option.h)
+  std::vector<std::string> merge_dirs;  // --merge DIR...
 };
-// "I/N" with 0 <= I < N; throws BadInput naming the option and value.
-StudyParts parse_shard(const std::string& text);
 
 // Returns the exit code: 0 done, 130 interrupted (checkpointed; re-run the
 // same command to resume). Throws ConfigError / CheckpointError.
