@@ -19,3 +19,8 @@ target_link_libraries(bench_muscles PRIVATE fesarm::arm_models fesarm::engine)
 # The MPI path's costs (bench/RESULTS.md "Scale-out"); also runs as one process.
 add_executable(bench_mpi bench_mpi.cpp)
 target_link_libraries(bench_mpi PRIVATE fesarm::studies)
+
+# One default Freeman ILC trial (issue 26), before/after settings side by side.
+add_executable(bench_freeman_trial bench_freeman_trial.cpp)
+target_link_libraries(bench_freeman_trial PRIVATE fesarm::freeman_ilc)
+target_compile_definitions(bench_freeman_trial PRIVATE FESARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -29,6 +29,7 @@ find_package(Threads REQUIRED)
 add_library(fesarm_thirdparty INTERFACE)
 target_link_libraries(fesarm_thirdparty INTERFACE
   SUNDIALS::cvode_shared
+  SUNDIALS::arkode_shared
   SUNDIALS::ida_shared
   SUNDIALS::kinsol_shared
   SUNDIALS::nvecserial_shared

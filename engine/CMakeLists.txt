@@ -1,6 +1,7 @@
 add_library(fesarm_engine STATIC
   integrator.cpp
   sundials_integrators.cpp
+  arkode_integrator.cpp
   dense_lu_solver.cpp
   fixed_size_vector_ops.cpp
   model.cpp
@@ -9,6 +10,7 @@ add_library(fesarm_engine STATIC
   stick_slip_friction.cpp
   arm_system.cpp
   arm_system_jacobian.cpp
+  coordinate_arm_system.cpp
   model_coordinates.cpp
   added_inertia.cpp
   constraint_projection.cpp

@@ -32,7 +32,7 @@ void ArmSystem::front_stages(double t, const double* y) {
   compute_coordinates(model_, data_);
   data_.coordinate_tau_Nm.setZero();
   data_.added_inertia.setZero();
-  ControllerInput in{t, data_.coordinates.c, data_.coordinates.cdot, y + controller_offset()};
+  ControllerInput in{t, data_.coordinates.c, data_.coordinates.cdot, y + controller_offset(), output_interval_};
   ControllerOutput out{data_.excitation, data_.coordinate_tau_Nm, &data_.added_inertia};
   controller_.compute(in, out);
   map_coordinate_forces(model_, data_);
@@ -57,7 +57,7 @@ int ArmSystem::rhs(double t, const double* y, double* ydot) {
   for (int i = 0; i < nu_; ++i) ydot[nq_ + i] = data_.udot[i];
   compute_muscle_derivatives(model_, y + muscle_offset(), data_, ydot + muscle_offset());
   if (controller_.num_states() > 0) {
-    ControllerInput in{t, data_.coordinates.c, data_.coordinates.cdot, y + controller_offset()};
+    ControllerInput in{t, data_.coordinates.c, data_.coordinates.cdot, y + controller_offset(), output_interval_};
     controller_.state_derivatives(in, ydot + controller_offset());
   }
   for (int i = 0; i < n_; ++i) last_rhs_y_[static_cast<std::size_t>(i)] = y[i];

@@ -46,6 +46,9 @@ class ArmSystem final : public OdeProblem {
   const Data& data() const { return data_; }
   Data& data() { return data_; }
 
+  // The output interval handed to the controller (ControllerInput::output_interval; simulate() sets it).
+  void set_output_interval(long k) { output_interval_ = k; }
+
   int muscle_offset() const { return nq_ + nu_; }
   int controller_offset() const { return nq_ + nu_ + model_.num_muscle_states(); }
   const Model& model() const { return model_; }
@@ -69,6 +72,7 @@ class ArmSystem final : public OdeProblem {
   std::vector<double> last_rhs_y_;
   double last_rhs_t_ = 0.0;
   bool data_at_last_rhs_ = false;
+  long output_interval_ = -1;
 };
 
 }  // namespace fesarm

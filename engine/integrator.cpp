@@ -3,6 +3,7 @@
 #include <cmath>
 #include <vector>
 
+#include "engine/arkode_integrator.h"
 #include "engine/sundials_integrators.h"
 
 namespace fesarm {
@@ -17,9 +18,9 @@ int OdeProblem::residual(double t, const double* y, const double* yp, double* r)
 }
 
 void validate(const IntegratorSettings& s) {
-  if (s.method != "cvode" && s.method != "ida")
+  if (s.method != "cvode" && s.method != "ida" && s.method != "erk")
     throw std::invalid_argument("integrator.method = '" + s.method +
-                                "' is unknown (known: cvode, ida)");
+                                "' is unknown (known: cvode, ida, erk)");
   auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
   if (!positive(s.relative_tolerance) || s.relative_tolerance >= 1.0)
     throw std::invalid_argument("integrator.rtol must be in (0, 1)");
@@ -46,9 +47,15 @@ void validate(const IntegratorSettings& s) {
 std::unique_ptr<Integrator> make_integrator(const IntegratorSettings& settings,
                                             OdeProblem& problem) {
   validate(settings);
-  if (settings.method == "ida" && problem.num_events() > 0)
-    throw std::invalid_argument(
-        "integrator.method = 'ida' cannot locate events (stick-slip friction); use 'cvode'");
+  if (settings.method != "cvode" && problem.num_events() > 0)
+    throw std::invalid_argument("integrator.method = '" + settings.method +
+                                "' cannot locate events (stick-slip friction); use 'cvode'");
+  if (settings.method == "erk") {
+    if (problem.has_projection())
+      throw std::invalid_argument("integrator.method = 'erk' cannot step a model with constraints on its "
+                                  "mobilities (no projection); step its coordinates or use 'cvode'");
+    return make_erk_integrator(settings, problem);
+  }
   if (settings.method == "ida") {
     if (problem.has_projection())
       throw std::invalid_argument("integrator.method = 'ida' cannot step a model with constraints "

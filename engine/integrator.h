@@ -55,7 +55,10 @@ class OdeProblem {
 };
 
 struct IntegratorSettings {
-  std::string method = "cvode";   // "cvode" (BDF, default) or "ida" (implicit DAE form)
+  // "cvode" (BDF, default), "ida" (implicit DAE form) or "erk" (ARKODE's
+  // explicit Dormand-Prince 5(4), engine/arkode_integrator.h: for non-stiff
+  // problems without projection or events).
+  std::string method = "cvode";
   double relative_tolerance = 1e-6;
   double absolute_tolerance = 1e-8;
   long max_steps_per_output = 20000;
@@ -84,6 +87,14 @@ struct IntegratorSettings {
   long max_steps_between_jacobians = 0;   // CVodeSetJacEvalFrequency (msbj)
   long linear_setup_frequency = 0;        // CVodeSetLSetupFrequency (msbp)
   double delta_gamma_max = 0.0;           // CVodeSetDeltaGammaMaxLSetup (dgmax)
+  // End a step exactly at every output time (CVodeSetStopTime,
+  // ERKStepSetStopTime) instead of stepping past it and interpolating;
+  // simulate() then tells the controller which output interval is being
+  // integrated (ControllerInput::output_interval). Pays with "erk" where the
+  // right-hand side has kinks at the output times (a controller input
+  // interpolated linearly between samples on the output grid): no step
+  // contains one.
+  bool stop_at_outputs = false;
 };
 
 struct IntegratorStats {

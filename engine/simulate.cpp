@@ -3,9 +3,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <stdexcept>
 
 #include "engine/constraint_projection.h"
+#include "engine/coordinate_arm_system.h"
 #include "engine/forward_dynamics.h"
 
 namespace fesarm {
@@ -78,8 +80,17 @@ SimulationStats simulate(const Model& model, const Controller& controller,
   const auto wall0 = std::chrono::steady_clock::now();
   ArmSystem system(model, controller);
   std::vector<double> y = initial_state(system, ic, controller);
-  auto integrator = make_integrator(settings.integrator, system);
-  integrator->initialize(0.0, y.data());
+  // In coordinates: the integrator steps yc, y is its image on the manifold.
+  std::unique_ptr<CoordinateArmSystem> coordinates;
+  std::vector<double> yc;
+  if (settings.step_coordinates && model.coordinate_map()) {
+    coordinates = std::make_unique<CoordinateArmSystem>(system);
+    yc.resize(static_cast<std::size_t>(coordinates->size()));
+    coordinates->from_mobilities(0.0, y.data(), yc.data());
+  }
+  auto integrator = coordinates ? make_integrator(settings.integrator, *coordinates)
+                                : make_integrator(settings.integrator, system);
+  integrator->initialize(0.0, coordinates ? yc.data() : y.data());
   const long n_out = std::lround(settings.duration_s / settings.output_interval_s);
   std::vector<double> correction(y.size(), 0.0);
   SimulationStats stats;
@@ -87,8 +98,19 @@ SimulationStats simulate(const Model& model, const Controller& controller,
     const double t = (k == n_out) ? settings.duration_s
                                   : static_cast<double>(k) * settings.output_interval_s;
     if (settings.stop_requested && settings.stop_requested()) throw SimulationInterrupted(t);
-    integrator->advance(t, y.data());
-    if (observer) {
+    const bool intervals = settings.integrator.stop_at_outputs;
+    if (intervals) system.set_output_interval(k > 0 ? k - 1 : 0);  // integrating [t_k-1, t_k]
+    if (coordinates) {
+      integrator->advance(t, yc.data());
+      coordinates->to_mobilities(yc.data(), y.data());
+    } else {
+      integrator->advance(t, y.data());
+    }
+    if (intervals) system.set_output_interval(k);  // the sample t_k opens interval k
+    if (observer && coordinates) {
+      system.evaluate_outputs(t, y.data());
+      observer->on_sample(t, system, y.data());
+    } else if (observer) {
       // The integrator projects its steps; its interpolated output between
       // steps is projected here (for the observer only).
       if (system.has_projection() && system.project(t, y.data(), correction.data(), nullptr) == 0)

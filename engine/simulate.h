@@ -31,6 +31,11 @@ struct SimulationSettings {
   double duration_s = 2.0;
   double output_interval_s = 0.001;
   IntegratorSettings integrator;
+  // Step the model's coordinates c, ċ (engine/coordinate_arm_system.h)
+  // instead of its mobilities q, u: a constrained model then needs no
+  // projection and can take any integrator (e.g. "erk"). Only for models
+  // with a coordinate map (else ignored: their mobilities are the coordinates).
+  bool step_coordinates = false;
   // Polled at every output sample; returning true ends the run with
   // SimulationInterrupted (a signal handler's flag, studies/stop_signal.h).
   std::function<bool()> stop_requested;

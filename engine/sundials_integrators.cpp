@@ -175,6 +175,7 @@ class CvodeIntegrator final : public Integrator {
 
   void advance(double t_out, double* y_out) override {
     while (t_out > t_) {
+      if (settings_.stop_at_outputs) check(CVodeSetStopTime(mem_, t_out), "CVodeSetStopTime");
       const int flag = CVode(mem_, t_out, sun_.y, &t_, CV_NORMAL);
       if (cb_.error) std::rethrow_exception(cb_.error);
       if (flag < 0)

@@ -64,6 +64,7 @@ SimulationStats simulate_freeman_trial(const FreemanContext& ctx, const FreemanT
   settings.duration_s = ref.t_s.back();
   settings.output_interval_s = ref.Ts_s;
   settings.integrator = s.integrator;
+  settings.step_coordinates = s.step_coordinates;
   settings.stop_requested = std::move(stop_requested);
   RobotFollower follower(robot, observer);
   return simulate(model, controller, ic, settings, follow ? &follower : observer);

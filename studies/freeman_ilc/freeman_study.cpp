@@ -101,8 +101,19 @@ FreemanStudy read_freeman_study(const Config& c) {
   s.ellipse_sensitivity.trials =
       static_cast<int>(c.integer("sensitivity.ellipse_trials", d.ellipse_sensitivity.trials, 0, 1000));
   // [integrator]
-  // cvode only: the arm is constrained, and only CVODE projects onto the constraint
-  s.integrator.method = c.string("integrator.method", std::string("cvode"), {"cvode"});
+  // Issue 26: by default explicit Dormand-Prince 5(4) ("erk") on the 2
+  // coordinates (the arm is not stiff: docs/freeman_ilc.md), each step
+  // ending on the sample grid, where the ILC input's slope jumps. Before:
+  // method = "cvode", state = "mobilities" (BDF on the 3 mobilities with
+  // projection onto the forearm constraint). Only CVODE projects, so "erk"
+  // needs the coordinates.
+  s.integrator.method = c.string("integrator.method", std::string("erk"), {"erk", "cvode"});
+  const std::string state = c.string("integrator.state", std::string("coordinates"), {"coordinates", "mobilities"});
+  s.step_coordinates = state == "coordinates";
+  if (s.integrator.method == "erk" && !s.step_coordinates)
+    c.fail("integrator.state", "= \"mobilities\" needs integrator.method = \"cvode\" (only CVODE projects onto "
+                               "the forearm constraint; \"erk\" steps the coordinates)");
+  s.integrator.stop_at_outputs = s.integrator.method == "erk";
   s.integrator.relative_tolerance = c.number("integrator.relative_tolerance", 1e-7, 1e-12, 1e-2);
   s.integrator.absolute_tolerance = c.number("integrator.absolute_tolerance", 1e-9, 1e-14, 1e-2);
   s.integrator.max_step_s = c.number("integrator.max_step_s", il.sample_time_s, 0.0, 1.0);
@@ -184,6 +195,7 @@ toml::table effective_config(const FreemanStudy& s) {
   t.insert("sensitivity", toml::table{{"ellipse_semi_minor_m", widths},
                                       {"ellipse_trials", s.ellipse_sensitivity.trials}});
   t.insert("integrator", toml::table{{"method", s.integrator.method},
+                                     {"state", s.step_coordinates ? "coordinates" : "mobilities"},
                                      {"relative_tolerance", s.integrator.relative_tolerance},
                                      {"absolute_tolerance", s.integrator.absolute_tolerance},
                                      {"max_step_s", s.integrator.max_step_s}});

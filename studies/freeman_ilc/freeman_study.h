@@ -55,6 +55,10 @@ struct FreemanStudy {
   Perturbations perturbations;
   EllipseSensitivity ellipse_sensitivity;
   IntegratorSettings integrator;
+  // integrator.state: true = step the coordinates [ϑu, ϑf] (engine/
+  // coordinate_arm_system.h, no projection), false = the 3 mobilities with
+  // CVODE's projection onto the forearm constraint (before issue 26).
+  bool step_coordinates = true;
   // (b3 + K_M2)/K_B2 of the real arm: selects the feedback controller (P_0.45 in the paper)
   double matched_ratio_s() const {
     return (b3_design_kgm2 + robot.K_M2_Nms2_per_rad) / robot.K_B2_Nms_per_rad;

@@ -27,9 +27,11 @@ class LinearisingPD final : public Controller {
                 const JointFrictionModel& elbow_friction_model, double Kp, double Kd,
                 std::vector<double> v_rad, double Ts_s);
   void compute(const ControllerInput& in, ControllerOutput& out) const override;
-  double v_rad(double t) const;
-  double vdot_radps(double t) const;
-  double w_Nm(double t, double thf, double thf_dot) const;  // PD output (+ open-loop w)
+  // v on its segment [t_i, t_i+1], i = the segment containing t, or
+  // segment (>= 0, the engine's output interval: ControllerInput::output_interval)
+  double v_rad(double t, long segment = -1) const;
+  double vdot_radps(double t, long segment = -1) const;
+  double w_Nm(double t, double thf, double thf_dot, long segment = -1) const;  // PD output (+ open-loop w)
   // An open-loop input added to w (Fig. 7: the linearised plant driven by a
   // given w with Kp = Kd = 0). Empty = none.
   void set_open_loop_w(std::function<double(double)> w) { w_open_loop_ = std::move(w); }

@@ -1,0 +1,107 @@
+// Freeman study (issue 26): thread-CPU time of one default ILC trial
+// (configs/freeman_ilc.toml, trial 1: v = ϑf*, 12.5 s, samples every 10 ms)
+// with the settings of each speed-up switched back one at a time.
+// Variants, interleaved round by round:
+//   before: CVODE BDF on the 3 mobilities, projected onto the forearm
+//           constraint by Simbody after every step (the study before issue 26)
+//   ...
+// Accuracy: the largest |Δϑu|, |Δϑf| over the 1251 samples and the change of
+// the trial's RMS hand error against a reference run (CVODE on the
+// coordinates, rtol 1e-10, atol 1e-12).
+// Run: build/bench/bench_freeman_trial [rounds]   (default 5)
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "bench/bench_clock.h"
+#include "studies/freeman_ilc/freeman_study.h"
+#include "studies/freeman_ilc/ilc_trial.h"
+
+using namespace fesarm;
+
+namespace {
+
+struct Variant {
+  const char* name;
+  std::string method;
+  bool step_coordinates;
+  bool stop_at_outputs;
+  double max_step_s;  // < 0: the config's
+  double rtol = 0;    // 0: the config's (atol = rtol / 100)
+};
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int rounds = argc > 1 ? std::max(1, std::atoi(argv[1])) : 5;
+  const Config config = Config::from_file(std::string(FESARM_SOURCE_DIR) + "/configs/freeman_ilc.toml");
+  const FreemanStudy base = read_freeman_study(config);
+  const std::vector<Variant> variants{
+      {"before: cvode, mobilities + projection", "cvode", false, false, -1},
+      {"cvode, coordinates", "cvode", true, false, -1},
+      {"erk, coordinates", "erk", true, false, -1},
+      {"cvode, coordinates, stop at outputs", "cvode", true, true, -1},
+      {"erk, coordinates, stop at outputs", "erk", true, true, -1},
+      {"erk, coordinates, stop, no max step", "erk", true, true, 0},
+      {"erk, coordinates, stop, rtol 1e-8", "erk", true, true, -1, 1e-8},
+      {"erk, coordinates, stop, rtol 1e-9", "erk", true, true, -1, 1e-9},
+  };
+  std::vector<FreemanStudy> studies;
+  for (const Variant& v : variants) {
+    FreemanStudy s = base;
+    s.integrator.method = v.method;
+    s.step_coordinates = v.step_coordinates;
+    s.integrator.stop_at_outputs = v.stop_at_outputs;
+    if (v.max_step_s >= 0) s.integrator.max_step_s = v.max_step_s;
+    if (v.rtol > 0) s.integrator.relative_tolerance = v.rtol, s.integrator.absolute_tolerance = v.rtol / 100;
+    studies.push_back(s);
+  }
+  FreemanStudy ref_study = base;
+  ref_study.step_coordinates = true;
+  ref_study.integrator.relative_tolerance = 1e-10;
+  ref_study.integrator.absolute_tolerance = 1e-12;
+  std::vector<std::unique_ptr<FreemanContext>> ctxs;
+  for (const FreemanStudy& s : studies) ctxs.push_back(std::make_unique<FreemanContext>(s));
+  const FreemanContext ref_ctx(ref_study);
+  const Eigen::VectorXd v = ref_ctx.reference.q.col(1).head(ref_ctx.reference.N);  // trial 1's input
+  const TrialResult ref = run_trial(ref_ctx, v, 0);
+
+  const std::size_t nv = variants.size();
+  std::vector<std::vector<double>> ms(nv), ratio(nv);
+  std::vector<TrialResult> last(nv);
+  for (int r = 0; r < rounds; ++r) {
+    std::vector<double> t(nv);
+    for (std::size_t i = 0; i < nv; ++i) {
+      const double t0 = bench::thread_cpu_s();
+      last[i] = run_trial(*ctxs[i], v, 0);
+      t[i] = 1e3 * (bench::thread_cpu_s() - t0);
+      ms[i].push_back(t[i]);
+    }
+    for (std::size_t i = 0; i < nv; ++i) ratio[i].push_back(t[0] / t[i]);
+  }
+  std::printf("Freeman default trial 1 (configs/freeman_ilc.toml), thread CPU, %d interleaved rounds\n", rounds);
+  std::printf("| variant | ms per trial (median) | min-max | speed-up vs before (median of per-round ratios) | steps | "
+              "RHS | Jacobians | error-test failures | max abs d thu, d thf vs rtol 1e-10 (rad) | "
+              "d RMS hand error (mm) |\n|---|---|---|---|---|---|---|---|---|---|\n");
+  for (std::size_t i = 0; i < nv; ++i) {
+    const auto& st = last[i].stats.integrator;
+    const double dthu = (last[i].thu - ref.thu).cwiseAbs().maxCoeff();
+    const double dthf = (last[i].thf - ref.thf).cwiseAbs().maxCoeff();
+    std::printf("| %s | %.2f | %.2f-%.2f | %.2f | %ld | %ld | %ld | %ld | %.2e, %.2e | %.1e |\n", variants[i].name,
+                median(ms[i]), *std::min_element(ms[i].begin(), ms[i].end()),
+                *std::max_element(ms[i].begin(), ms[i].end()), median(ratio[i]), st.steps, st.rhs_evaluations,
+                st.jacobian_evaluations, st.error_test_failures, dthu, dthf,
+                last[i].rms_hand_error_mm - ref.rms_hand_error_mm);
+  }
+  std::printf("reference (cvode, coordinates, rtol 1e-10): RMS hand error %.9f mm, %ld steps\n",
+              ref.rms_hand_error_mm, ref.stats.integrator.steps);
+  return 0;
+}
