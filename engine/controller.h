@@ -14,10 +14,11 @@ struct ControllerInput {
   const Eigen::VectorXd& q;   // the model's coordinates (rad; Model::coordinate_names())
   const Eigen::VectorXd& u;   // their rates (rad/s)
   const double* x;            // controller states (num_states())
-  // With IntegratorSettings::stop_at_outputs: the output interval k being
-  // integrated, t in [t_k, t_k+1] (at a sample t_k: k), so that an input
-  // sampled on the output grid can use its segment k even at t_k+1 and has no
-  // kink inside any step. -1 = not known (a controller takes it from time_s).
+  // The output interval k of simulate(): at a sample t_k, k (the interval it
+  // opens); while integrating with IntegratorSettings::stop_at_outputs, the
+  // interval being integrated, t in [t_k, t_k+1], so that an input sampled on
+  // the output grid can use its segment k even at t_k+1 and has no kink
+  // inside any step. -1 = not known (a controller takes it from time_s).
   long output_interval = -1;
 };
 

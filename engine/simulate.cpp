@@ -98,15 +98,17 @@ SimulationStats simulate(const Model& model, const Controller& controller,
     const double t = (k == n_out) ? settings.duration_s
                                   : static_cast<double>(k) * settings.output_interval_s;
     if (settings.stop_requested && settings.stop_requested()) throw SimulationInterrupted(t);
-    const bool intervals = settings.integrator.stop_at_outputs;
-    if (intervals) system.set_output_interval(k > 0 ? k - 1 : 0);  // integrating [t_k-1, t_k]
+    // The controller's output interval (ControllerInput::output_interval):
+    // while integrating [t_k-1, t_k] k - 1 if the steps end at the outputs,
+    // else unknown (steps cross them); at the sample t_k the interval it opens.
+    system.set_output_interval(settings.integrator.stop_at_outputs && k > 0 ? k - 1 : -1);
     if (coordinates) {
       integrator->advance(t, yc.data());
       coordinates->to_mobilities(yc.data(), y.data());
     } else {
       integrator->advance(t, y.data());
     }
-    if (intervals) system.set_output_interval(k);  // the sample t_k opens interval k
+    system.set_output_interval(k);
     if (observer && coordinates) {
       system.evaluate_outputs(t, y.data());
       observer->on_sample(t, system, y.data());

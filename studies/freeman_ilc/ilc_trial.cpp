@@ -51,10 +51,10 @@ class TrialRecorder final : public SampleObserver {
     r_.t_s[k] = ref.t_s[static_cast<std::size_t>(k)];
     r_.thu[k] = thu;
     r_.thf[k] = thf;
-    r_.v[k] = fes_.v_rad(t);
+    r_.v[k] = fes_.v_rad(t, k);  // the segment t_k opens (as the engine's sample, simulate())
     r_.excitation[k] = d.excitation[0];
     r_.T_beta_Nm[k] = d.muscle_force_N[0] * ctx_.study.triceps.moment_arm_m;  // F = T_β / r
-    r_.w_Nm[k] = fes_.w_Nm(t, thf, thf_dot);
+    r_.w_Nm[k] = fes_.w_Nm(t, thf, thf_dot, k);
     const Eigen::Vector2d xr(ref.x(k, 0), ref.x(k, 1));
     const Eigen::Vector2d x = freeman_hand_position(ctx_.study.arm, Eigen::Vector2d(thu, thf));
     r_.hand_error_mm[k] = 1000.0 * (xr - x).norm();

@@ -21,13 +21,13 @@ FreemanPlant::FreemanPlant(const FreemanSimbodyArm& arm, const FreemanTricepsMus
       excitation_(1),
       tau_(2) {}
 
-PlantOutputs FreemanPlant::outputs(double t, const double* y) {
+PlantOutputs FreemanPlant::outputs(double t, const double* y, long interval) {
   const FreemanArmParameters& p = arm_.parameters();
   q_ << y[0], y[1];
   u_ << y[2], y[3];
   excitation_.setZero();
   tau_.setZero();
-  ControllerInput in{t, q_, u_, nullptr};
+  ControllerInput in{t, q_, u_, nullptr, interval};
   ControllerOutput out{excitation_, tau_};
   fes_.compute(in, out);
   robot_.compute(in, out);
@@ -36,7 +36,7 @@ PlantOutputs FreemanPlant::outputs(double t, const double* y) {
   PlantOutputs o;
   o.excitation = excitation_[0];
   o.T_beta_Nm = opt_.strength_scale * (triceps_.torque_Nm(y + 4, beta, beta_dot) - passive) + passive;
-  o.w_Nm = fes_.w_Nm(t, y[1], y[3]);
+  o.w_Nm = fes_.w_Nm(t, y[1], y[3], interval);
   o.robot_tau_Nm = Eigen::Vector2d(tau_[0], tau_[1]);
   return o;
 }
@@ -79,7 +79,12 @@ TrialResult minimal_coordinate_trial(const FreemanContext& ctx, const Eigen::Vec
   std::vector<double> y(6, 0.0);
   y[0] = ref.q(0, 0);
   y[1] = ref.q(0, 1);
-  auto integ = make_integrator(s.integrator, plant);
+  // CVODE as before issue 26 (the study's default is now ERK on the engine's
+  // coordinates with the sample intervals known; this oracle stays independent of that)
+  IntegratorSettings is = s.integrator;
+  is.method = "cvode";
+  is.stop_at_outputs = false;
+  auto integ = make_integrator(is, plant);
   integ->initialize(0.0, y.data());
   TrialResult r;
   for (Eigen::VectorXd* vec : {&r.t_s, &r.thu, &r.thf, &r.excitation}) vec->resize(N + 1);
@@ -90,7 +95,7 @@ TrialResult minimal_coordinate_trial(const FreemanContext& ctx, const Eigen::Vec
     r.t_s[k] = t;
     r.thu[k] = y[0];
     r.thf[k] = y[1];
-    r.excitation[k] = plant.outputs(t, y.data()).excitation;
+    r.excitation[k] = plant.outputs(t, y.data(), k).excitation;
     if (k > 0) {
       const Eigen::Vector2d xr(ref.x(k, 0), ref.x(k, 1));
       sum_hand += 1e6 * (xr - freeman_hand_position(s.arm, Eigen::Vector2d(y[0], y[1]))).squaredNorm();

@@ -39,7 +39,9 @@ class FreemanPlant final : public OdeProblem {
                const LinearisingPD& fes, const ImpedanceAssistance& robot);
   int size() const override { return 6; }
   int rhs(double t, const double* y, double* ydot) override;
-  PlantOutputs outputs(double t, const double* y);
+  // interval >= 0: the ILC input's segment (ControllerInput::output_interval;
+  // a sample t_k records the segment it opens, as the engine's trial does)
+  PlantOutputs outputs(double t, const double* y, long interval = -1);
 
  private:
   const FreemanSimbodyArm& arm_;

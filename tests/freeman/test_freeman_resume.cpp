@@ -125,10 +125,11 @@ TEST_CASE("freeman CLI exit codes: 2 for a config error naming the key, 3 for an
   CHECK(run("typo", std::string(kStudy) + "[triceps]\nthreshhold_us = 40.0\n", err) == 2);
   CHECK_THAT(err, Catch::Contains("threshhold_us"));
   CHECK_THAT(err, Catch::Contains("typo.toml"));
-  // A maximum step of 1e-9 s exhausts CVODE's step budget in the first sample.
+  // A maximum step of 1e-9 s exhausts the integrator's step budget in the
+  // first sample (the default, ARKODE's explicit Runge-Kutta: "ERK").
   std::string steps = kStudy;
   steps.replace(steps.find("[integrator]"), 12, "[integrator]\nmax_step_s = 1e-9");
   CHECK(run("steps", steps, err) == 3);
-  CHECK_THAT(err, Catch::Contains("CVODE"));
+  CHECK_THAT(err, Catch::Contains("ERK"));
   fs::remove_all(dir);
 }
