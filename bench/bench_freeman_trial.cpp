@@ -2,9 +2,18 @@
 // (configs/freeman_ilc.toml, trial 1: v = ϑf*, 12.5 s, samples every 10 ms)
 // with the settings of each speed-up switched back one at a time.
 // Variants, interleaved round by round:
-//   before: CVODE BDF on the 3 mobilities, projected onto the forearm
-//           constraint by Simbody after every step (the study before issue 26)
-//   ...
+//   before: CVODE BDF on the 3 mobilities [ϑu, α, θ], projected onto the
+//           forearm constraint by Simbody (realize + projectQ/projectU)
+//           after every step: the study before issue 26
+//   cvode, coordinates: the same BDF on [ϑu, ϑf] (engine/
+//           coordinate_arm_system.h): no projection
+//   erk: ARKODE's explicit Dormand-Prince 5(4) (the arm is not stiff)
+//   stop at outputs: every step ends on the 10-ms sample grid, where the
+//           slope of the ILC input v jumps, and the controller is told the
+//           interval (ControllerInput::output_interval): no kink inside a step
+//   erk, coordinates, stop at outputs = the default now (configs/freeman_ilc.toml)
+//   no max step / rtol 1e-8, 1e-9: the default without integrator.max_step_s,
+//           and at tighter tolerances
 // Accuracy: the largest |Δϑu|, |Δϑf| over the 1251 samples and the change of
 // the trial's RMS hand error against a reference run (CVODE on the
 // coordinates, rtol 1e-10, atol 1e-12).
@@ -64,7 +73,9 @@ int main(int argc, char** argv) {
     if (v.rtol > 0) s.integrator.relative_tolerance = v.rtol, s.integrator.absolute_tolerance = v.rtol / 100;
     studies.push_back(s);
   }
-  FreemanStudy ref_study = base;
+  FreemanStudy ref_study = base;  // the former integrator at a tight tolerance
+  ref_study.integrator.method = "cvode";
+  ref_study.integrator.stop_at_outputs = false;
   ref_study.step_coordinates = true;
   ref_study.integrator.relative_tolerance = 1e-10;
   ref_study.integrator.absolute_tolerance = 1e-12;
