@@ -18,6 +18,8 @@
 // the trial's RMS hand error against a reference run (CVODE on the
 // coordinates, rtol 1e-10, atol 1e-12).
 // Run: build/bench/bench_freeman_trial [rounds]   (default 5)
+//      build/bench/bench_freeman_trial stiffness  (eigenvalues of the
+//      coordinate system's Jacobian at every sample of the default trial)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -25,7 +27,12 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Eigenvalues>
+
 #include "bench/bench_clock.h"
+#include "engine/controller_chain.h"
+#include "engine/coordinate_arm_system.h"
+#include "studies/freeman_ilc/engine_trial.h"
 #include "studies/freeman_ilc/freeman_study.h"
 #include "studies/freeman_ilc/ilc_trial.h"
 
@@ -42,6 +49,39 @@ struct Variant {
   double rtol = 0;    // 0: the config's (atol = rtol / 100)
 };
 
+// The largest |λ| and the most negative Re λ of df/dy (central differences)
+// of the arm in coordinates at every sample of the trial: the explicit
+// method's step is stable while h |λ| stays inside its region (about 3.3 for
+// Dormand-Prince on the negative real axis).
+class StiffnessProbe final : public SampleObserver {
+ public:
+  explicit StiffnessProbe(CoordinateArmSystem& cs) : cs_(cs) {}
+  void on_sample(double t, const ArmSystem&, const double* y_arm) override {
+    const int n = cs_.size();
+    std::vector<double> y(n), yp(n), fp(n), fm(n);
+    cs_.from_mobilities(t, y_arm, y.data());
+    Eigen::MatrixXd J(n, n);
+    for (int j = 0; j < n; ++j) {
+      const double h = 1e-6 * std::max(1.0, std::abs(y[j]));
+      yp = y;
+      yp[j] += h;
+      cs_.rhs(t, yp.data(), fp.data());
+      yp[j] -= 2 * h;
+      cs_.rhs(t, yp.data(), fm.data());
+      for (int i = 0; i < n; ++i) J(i, j) = (fp[i] - fm[i]) / (2 * h);
+    }
+    const Eigen::VectorXcd ev = J.eigenvalues();
+    for (int i = 0; i < n; ++i) {
+      max_abs = std::max(max_abs, std::abs(ev[i]));
+      min_re = std::min(min_re, ev[i].real());
+    }
+  }
+  double max_abs = 0.0, min_re = 0.0;
+
+ private:
+  CoordinateArmSystem& cs_;
+};
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
@@ -50,9 +90,24 @@ double median(std::vector<double> v) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int rounds = argc > 1 ? std::max(1, std::atoi(argv[1])) : 5;
   const Config config = Config::from_file(std::string(FESARM_SOURCE_DIR) + "/configs/freeman_ilc.toml");
   const FreemanStudy base = read_freeman_study(config);
+  if (argc > 1 && std::string(argv[1]) == "stiffness") {
+    const FreemanContext ctx(base);
+    const Eigen::VectorXd v = ctx.reference.q.col(1).head(ctx.reference.N);
+    const LinearisingPD fes = make_trial_feedback(ctx, v);
+    const FreemanJointFriction friction(base.shoulder_friction, base.elbow_friction);
+    const ControllerChain chain({&fes, &ctx.robot, &friction});  // the trial's chain ("psi" robot: stateless)
+    ArmSystem arm(*ctx.model, chain);
+    CoordinateArmSystem cs(arm);
+    StiffnessProbe probe(cs);
+    run_trial(ctx, v, 0, {}, &probe);
+    std::printf("default trial 1, Jacobian of the coordinate system at the 1251 samples: max |lambda| = %.1f 1/s, "
+                "most negative Re lambda = %.1f 1/s; h |lambda| at h = Ts = 10 ms: %.2f\n",
+                probe.max_abs, probe.min_re, 0.01 * probe.max_abs);
+    return 0;
+  }
+  const int rounds = argc > 1 ? std::max(1, std::atoi(argv[1])) : 5;
   const std::vector<Variant> variants{
       {"before: cvode, mobilities + projection", "cvode", false, false, -1},
       {"cvode, coordinates", "cvode", true, false, -1},
