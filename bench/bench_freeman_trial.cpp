@@ -20,6 +20,7 @@
 // Run: build/bench/bench_freeman_trial [rounds]   (default 5)
 //      build/bench/bench_freeman_trial stiffness  (eigenvalues of the
 //      coordinate system's Jacobian at every sample of the default trial)
+//      build/bench/bench_freeman_trial profile  (default trials for 3 s, for perf record)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -105,6 +106,13 @@ int main(int argc, char** argv) {
     std::printf("default trial 1, Jacobian of the coordinate system at the 1251 samples: max |lambda| = %.1f 1/s, "
                 "most negative Re lambda = %.1f 1/s; h |lambda| at h = Ts = 10 ms: %.2f\n",
                 probe.max_abs, probe.min_re, 0.01 * probe.max_abs);
+    return 0;
+  }
+  if (argc > 1 && std::string(argv[1]) == "profile") {
+    const FreemanContext ctx(base);
+    const Eigen::VectorXd v = ctx.reference.q.col(1).head(ctx.reference.N);
+    const double t0 = bench::thread_cpu_s();
+    while (bench::thread_cpu_s() - t0 < 3.0) run_trial(ctx, v, 0);
     return 0;
   }
   const int rounds = argc > 1 ? std::max(1, std::atoi(argv[1])) : 5;
