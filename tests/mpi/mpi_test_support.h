@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <vector>
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -85,6 +86,25 @@ inline pid_t rank_pid(pid_t parent, int rank) {
       if (var == want) return static_cast<pid_t>(std::stol(name));
   }
   return 0;
+}
+
+// kill -9 of mpirun and every one of its `ranks` rank processes at once (a
+// node lost). Open MPI starts each rank in a process group of its own, so
+// killing mpirun's group alone leaves the ranks running until they notice;
+// returns after they are gone (or after timeout_s).
+inline void kill_job_and_ranks(pid_t job, int ranks, double timeout_s = 30.0) {
+  std::vector<pid_t> workers;
+  for (int r = 0; r < ranks; ++r)
+    if (const pid_t w = rank_pid(job, r)) workers.push_back(w);
+  ::kill(-job, SIGKILL);
+  for (const pid_t w : workers) ::kill(w, SIGKILL);
+  int status = 0;
+  ::waitpid(job, &status, 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  for (const pid_t w : workers)
+    while (::kill(w, 0) == 0 &&
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < timeout_s)
+      ::usleep(20000);
 }
 
 // Kills (SIGKILL) rank `rank` of the running mpirun job `job`, then checks

@@ -139,18 +139,16 @@ TEST_CASE("MPI: fesarm_freeman killed as a whole, or losing a rank, resumes on a
   if (!have_mpi()) return;
   const std::string dir = make_temp_dir("fesarm_mpi_freeman");
   std::ofstream(dir + "/study.toml") << kStudy;
-  const std::string longer = " --set ilc.trials=15";  // a run long enough to be caught in the middle
+  // a run long enough to be caught in the middle (a trial of this config takes a few ms since the issue-26 trial path)
+  const std::string longer = " --set ilc.trials=200";
   REQUIRE(run(dir, dir + "/reference", 1, 2, longer) == 0);
   const std::string ck = "/model_r0.4/checkpoint.txt";
   {  // kill -9 of mpirun and every rank at once (a node lost)
     const std::string out = dir + "/killed";
     const pid_t job = start(freeman(dir, out, 3, 1, longer) + " > " + out + ".log1 2>&1");
     REQUIRE(wait_for_trials(out + ck, 3, 60.0));
-    ::kill(-job, SIGKILL);
-    int status = 0;
-    ::waitpid(job, &status, 0);
-    ::usleep(200000);  // the ranks' exit
-    CHECK(checkpointed_trials(out + ck) < 15);
+    kill_job_and_ranks(job, 3);
+    CHECK(checkpointed_trials(out + ck) < 200);
     CHECK_FALSE(fs::exists(out + "/summary.csv"));
     REQUIRE(run(dir, out, 2, 2, longer) == 0);
     require_same_files(dir + "/reference", out);

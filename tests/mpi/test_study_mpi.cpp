@@ -29,6 +29,7 @@ namespace fs = std::filesystem;
 namespace {
 
 using fesarm::test::have_mpi;
+using fesarm::test::kill_job_and_ranks;
 using fesarm::test::kill_rank_and_check_job_stops;
 using fesarm::test::mpirun;
 using fesarm::test::rank_pid;
@@ -140,10 +141,7 @@ TEST_CASE("MPI: a job killed as a whole resumes on another number of ranks and e
   const pid_t job = start(command(dir, out, Run{3, 1, 2, kLonger}) + " > " + out + ".log1 2>&1");
   REQUIRE(wait_for_file(out + "/checkpoints/2_sa_seed3.ckpt", 60.0));
   ::usleep(100000);
-  ::kill(-job, SIGKILL);
-  int status = 0;
-  ::waitpid(job, &status, 0);
-  ::usleep(200000);  // the ranks' exit
+  kill_job_and_ranks(job, 3);
   CHECK_FALSE(fs::exists(out + "/report.md"));
   REQUIRE(run(dir, out, Run{2, 2, 3, kLonger}) == 0);
   require_same_outputs(dir + "/reference", out);
