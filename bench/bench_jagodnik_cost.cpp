@@ -11,11 +11,18 @@
 // that figures stay comparable across engine versions). Prints Markdown for
 // bench/RESULTS.md.
 //   build/bench/bench_jagodnik_cost [repetitions=5]
+//   build/bench/bench_jagodnik_cost --issue26 [rounds=15]
+//     only the issue-26 comparison (reference movement against the 12-task
+//     evaluation), with each task's thread CPU and the 2-thread makespan of
+//     parallel_for's schedule on those CPU times.
+//   build/bench/bench_jagodnik_cost --profile [evaluations=300]
+//     the 12-task evaluation repeated on one thread (for perf).
 #include "bench/bench_clock.h"
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 #include <ctime>
 #include <vector>
 
@@ -53,15 +60,107 @@ Eigen::MatrixXd two_parameter_gains(double kp, double kd) {
   return gain_matrix(GainStructure::shared2, Eigen::Vector2d(kp, kd));
 }
 
+
+// Issue 26: the reference movement (README example, (20, 20) -> (80, 80) deg,
+// Kp 1, Kd 0.2, rtol 1e-6) with the hand-written closed-form right-hand
+// side under CVODE with its difference-quotient Jacobian, against the
+// default engine's 12-task cost on 2 threads; thread CPU for the movement,
+// wall and process CPU (both threads) for the evaluation, interleaved.
+// per_task: also each task's thread CPU on one thread (interleaved too), and
+// the makespan of parallel_for's schedule (tasks handed out in index order to
+// the first free thread) on 2 threads with those times.
+void issue26_ratio(const MuscleRegistry& registry, const Jagodnik2010ArmOptions& arm,
+                   const TrialSettings& settings, const std::vector<ReachingTask>& tasks, int rounds,
+                   bool per_task) {
+    const Eigen::Vector2d target(80 * M_PI / 180, 80 * M_PI / 180);
+    ClosedFormArm closed(example_gains(), target);
+    auto model = build_model(make_jagodnik2010_arm(arm, registry));
+    PDController pd(example_gains(), target);
+    ArmSystem engine(*model, pd);
+    InitialCondition ic;
+    ic.q_rad = Eigen::Vector2d(20 * M_PI / 180, 20 * M_PI / 180);
+    const std::vector<double> y0 = initial_state(engine, ic, pd);
+    IntegratorSettings reference;  // stock CVODE: its own DQ Jacobian, dense solver and serial vectors
+    reference.jacobian = "difference_quotient";
+    reference.linear_solver = "sundials_dense";
+    reference.fixed_size_vectors = false;
+    const Eigen::MatrixXd G = two_parameter_gains(0.956134, 0.136090);
+    std::vector<double> ref_ms, eval_wall_ms, eval_cpu_ms, eval1_ms;
+    std::vector<std::vector<double>> task_ms(tasks.size());
+    std::vector<double> y(y0.size());
+    constexpr double kRadPerDeg = M_PI / 180;
+    for (int r = 0; r < rounds; ++r) {
+      if (per_task) {
+        const double c1 = thread_cpu_s();
+        run_trials(registry, {arm}, G, tasks, settings, 1);
+        eval1_ms.push_back(1e3 * (thread_cpu_s() - c1));
+        for (std::size_t i = 0; i < tasks.size(); ++i) {
+          const double c2 = thread_cpu_s();
+          run_movement(*model, G, tasks[i].start_deg * kRadPerDeg, tasks[i].target_deg * kRadPerDeg, settings);
+          task_ms[i].push_back(1e3 * (thread_cpu_s() - c2));
+        }
+      }
+      const double c0 = thread_cpu_s();
+      auto integ = make_integrator(reference, closed);
+      integ->initialize(0.0, y0.data());
+      for (int k = 1; k <= 2000; ++k) integ->advance(0.001 * k, y.data());
+      ref_ms.push_back(1e3 * (thread_cpu_s() - c0));
+      const double p0 = process_cpu_s();
+      const auto t0 = Clock::now();
+      run_trials(registry, {arm}, G, tasks, settings, 2);
+      eval_wall_ms.push_back(1e3 * seconds_since(t0));
+      eval_cpu_ms.push_back(1e3 * (process_cpu_s() - p0));
+    }
+    const double ref = median(ref_ms), wall = median(eval_wall_ms), cpu = median(eval_cpu_ms);
+    std::printf("\n| quantity (median of %d interleaved rounds) | ms | ratio to the reference movement |\n"
+                "|---|---|---|\n", rounds);
+    std::printf("| reference movement: closed form, CVODE difference-quotient Jacobian (thread CPU) | %.3f | 1 |\n", ref);
+    std::printf("| 12-task cost evaluation, default engine, 2 threads, wall | %.2f | %.2f |\n", wall, wall / ref);
+    std::printf("| the same, CPU of both threads / 2 | %.2f | %.2f |\n", cpu / 2, cpu / 2 / ref);
+    const double evals = 352801.0;  // faithful 24-parameter SA: 147 temperatures x 2400, + 1
+    std::printf("projected faithful 24-parameter SA (%.0f evaluations, 2 threads): %.1f min at the wall rate, "
+                "%.1f min at CPU / 2\n", evals, evals * wall / 6e4, evals * cpu / 2 / 6e4);
+    if (!per_task) return;
+    // parallel_for hands out index i to the first thread that is free.
+    std::vector<double> med(tasks.size());
+    double sum = 0.0;
+    std::printf("\n| task | start -> target (deg) | thread CPU ms (median) | ratio to the reference |\n|---|---|---|---|\n");
+    for (std::size_t i = 0; i < tasks.size(); ++i) {
+      med[i] = median(task_ms[i]);
+      sum += med[i];
+      std::printf("| %zu | (%.0f, %.0f) -> (%.0f, %.0f) | %.3f | %.3f |\n", i, tasks[i].start_deg[0],
+                  tasks[i].start_deg[1], tasks[i].target_deg[0], tasks[i].target_deg[1], med[i], med[i] / ref);
+    }
+    double busy[2] = {0.0, 0.0};
+    for (double m : med) *std::min_element(busy, busy + 2) += m;
+    const double makespan = std::max(busy[0], busy[1]);
+    std::printf("sum of the 12 movements %.2f ms (%.3f x reference each on average); one-thread evaluation "
+                "(run_trials, incl. its model build) %.2f ms thread CPU; 2-thread makespan of the schedule on "
+                "these times %.2f ms = %.3f x reference (perfect balance %.2f ms = %.3f x)\n",
+                sum, sum / tasks.size() / ref, median(eval1_ms), makespan, makespan / ref, sum / 2, sum / 2 / ref);
+  }
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int reps = argc > 1 ? std::max(1, std::atoi(argv[1])) : 5;
+  const std::string mode = argc > 1 ? argv[1] : "";
   MuscleRegistry registry;
   register_builtin_muscles(registry);
   const Jagodnik2010ArmOptions arm;
   TrialSettings settings;  // T = 2 s, CVODE rtol 1e-6 (the study's defaults)
   const auto tasks = training_tasks();
+  if (mode == "--issue26") {
+    issue26_ratio(registry, arm, settings, tasks, argc > 2 ? std::max(3, std::atoi(argv[2])) : 15, true);
+    return 0;
+  }
+  if (mode == "--profile") {
+    const Eigen::MatrixXd G = two_parameter_gains(0.956134, 0.136090);
+    const int n = argc > 2 ? std::max(1, std::atoi(argv[2])) : 300;
+    double cost = 0.0;
+    for (int i = 0; i < n; ++i) cost += pooled_cost(run_trials(registry, {arm}, G, tasks, settings, 1), 0.05).cost;
+    std::printf("mean cost %.17g\n", cost / n);
+    return 0;
+  }
+  const int reps = argc > 1 ? std::max(1, std::atoi(argv[1])) : 5;
 
   // Model build alone (run_trial builds one per movement).
   const int builds = 200;
@@ -125,49 +224,7 @@ int main(int argc, char** argv) {
       std::printf("| %s | %.4f | %.3f |\n", solvers[k], median(cpu[k]), median(cpu[k]) / median(cpu[0]));
     std::printf("(cost %.17g with both)\n", cost[0]);
   }
-  // Issue 26: the reference movement (README example, (20, 20) -> (80, 80) deg,
-  // Kp 1, Kd 0.2, rtol 1e-6) with the hand-written closed-form right-hand
-  // side under CVODE with its difference-quotient Jacobian, against the
-  // default engine's 12-task cost on 2 threads; thread CPU for the movement,
-  // wall and process CPU (both threads) for the evaluation, interleaved.
-  {
-    const Eigen::Vector2d target(80 * M_PI / 180, 80 * M_PI / 180);
-    ClosedFormArm closed(example_gains(), target);
-    auto model = build_model(make_jagodnik2010_arm(arm, registry));
-    PDController pd(example_gains(), target);
-    ArmSystem engine(*model, pd);
-    InitialCondition ic;
-    ic.q_rad = Eigen::Vector2d(20 * M_PI / 180, 20 * M_PI / 180);
-    const std::vector<double> y0 = initial_state(engine, ic, pd);
-    IntegratorSettings reference;  // stock CVODE: its own DQ Jacobian, dense solver and serial vectors
-    reference.jacobian = "difference_quotient";
-    reference.linear_solver = "sundials_dense";
-    reference.fixed_size_vectors = false;
-    const Eigen::MatrixXd G = two_parameter_gains(0.956134, 0.136090);
-    std::vector<double> ref_ms, eval_wall_ms, eval_cpu_ms;
-    std::vector<double> y(y0.size());
-    for (int r = 0; r < 3 * reps; ++r) {
-      const double c0 = thread_cpu_s();
-      auto integ = make_integrator(reference, closed);
-      integ->initialize(0.0, y0.data());
-      for (int k = 1; k <= 2000; ++k) integ->advance(0.001 * k, y.data());
-      ref_ms.push_back(1e3 * (thread_cpu_s() - c0));
-      const double p0 = process_cpu_s();
-      const auto t0 = Clock::now();
-      run_trials(registry, {arm}, G, tasks, settings, 2);
-      eval_wall_ms.push_back(1e3 * seconds_since(t0));
-      eval_cpu_ms.push_back(1e3 * (process_cpu_s() - p0));
-    }
-    const double ref = median(ref_ms), wall = median(eval_wall_ms), cpu = median(eval_cpu_ms);
-    std::printf("\n| quantity (median of %d interleaved rounds) | ms | ratio to the reference movement |\n"
-                "|---|---|---|\n", 3 * reps);
-    std::printf("| reference movement: closed form, CVODE difference-quotient Jacobian (thread CPU) | %.3f | 1 |\n", ref);
-    std::printf("| 12-task cost evaluation, default engine, 2 threads, wall | %.2f | %.2f |\n", wall, wall / ref);
-    std::printf("| the same, CPU of both threads / 2 | %.2f | %.2f |\n", cpu / 2, cpu / 2 / ref);
-    const double evals = 352801.0;  // faithful 24-parameter SA: 147 temperatures x 2400, + 1
-    std::printf("projected faithful 24-parameter SA (%.0f evaluations, 2 threads): %.1f min at the wall rate, "
-                "%.1f min at CPU / 2\n", evals, evals * wall / 6e4, evals * cpu / 2 / 6e4);
-  }
+  issue26_ratio(registry, arm, settings, tasks, 3 * reps, false);
   // Jacobian of the Newton iterations: CVODE's difference quotients (one RHS
   // per state, the engine before issue 26) against the arm's structured one
   // at several Jacobian ages; 1 thread, thread CPU, alternating.

@@ -1,6 +1,7 @@
 add_library(fesarm_engine STATIC
   integrator.cpp
   sundials_integrators.cpp
+  bordered_lu_solver.cpp
   dense_lu_solver.cpp
   fixed_size_vector_ops.cpp
   model.cpp

@@ -32,6 +32,9 @@ class ArmSystem final : public OdeProblem {
   bool has_jacobian() const override;
   int jacobian(double t, const double* y, const double* fy, const double* increment, double* J,
                long* rhs_calls) override;
+  // One block per muscle (its states): muscles couple only through q, u
+  // and the controller's states.
+  std::vector<std::pair<int, int>> jacobian_blocks() const override;
 
   // Stick-slip friction events (engine/stick_slip_friction.h): one switching
   // function per joint when the model has stick-slip friction, else none.

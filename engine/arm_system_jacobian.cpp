@@ -23,6 +23,15 @@ bool ArmSystem::has_jacobian() const {
          !model_.has_stick_slip_friction();
 }
 
+std::vector<std::pair<int, int>> ArmSystem::jacobian_blocks() const {
+  std::vector<std::pair<int, int>> blocks;
+  for (int i = 0; i < model_.num_muscles(); ++i) {
+    const int k = model_.muscle(i).num_states();
+    if (k > 0) blocks.emplace_back(muscle_offset() + model_.muscle_state_offset(i), k);
+  }
+  return blocks;
+}
+
 int ArmSystem::jacobian(double t, const double* y, const double* fy, const double* increment, double* J,
                         long* rhs_calls) {
   const int n = n_;

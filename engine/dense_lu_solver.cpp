@@ -1,6 +1,7 @@
 #include "engine/dense_lu_solver.h"
+#include "engine/dense_lu_kernels.h"
 
-// Full unrolling of the fixed-size kernels below (GCC; others ignore it).
+// Full unrolling of the fixed-size kernels (GCC; others ignore it).
 #pragma GCC optimize("unroll-loops")
 
 #include <cmath>
@@ -13,69 +14,17 @@
 
 namespace fesarm {
 
-namespace {
-
-// The kernels for a size known at compile time (N > 0: the loops have fixed
-// trip counts and unroll) or at run time (N = 0). The operations and their
-// order are the same for both, so the results are bit for bit the same.
-template <sunindextype N>
-sunindextype factor(double* a, sunindextype n_run_time, sunindextype* pivots) {
-  const sunindextype n = N > 0 ? N : n_run_time;
-  for (sunindextype k = 0; k < n; ++k) {
-    double* col_k = a + k * n;
-    sunindextype pivot_row = k;  // first row of largest |a_ik|, i >= k
-    for (sunindextype i = k + 1; i < n; ++i)
-      if (std::fabs(col_k[i]) > std::fabs(col_k[pivot_row])) pivot_row = i;
-    pivots[k] = pivot_row;
-    if (col_k[pivot_row] == 0.0) return k + 1;
-    if (pivot_row != k)
-      for (sunindextype j = 0; j < n; ++j) std::swap(a[j * n + pivot_row], a[j * n + k]);
-    const double reciprocal = 1.0 / col_k[k];
-    for (sunindextype i = k + 1; i < n; ++i) col_k[i] *= reciprocal;  // multipliers l_ik
-    for (sunindextype j = k + 1; j < n; ++j) {
-      double* __restrict col_j = a + j * n;
-      const double* __restrict l = col_k;
-      const double a_kj = col_j[k];
-      if (a_kj != 0.0)
-        for (sunindextype i = k + 1; i < n; ++i) col_j[i] -= a_kj * l[i];
-    }
-  }
-  return 0;
-}
-
-template <sunindextype N>
-void solve(const double* __restrict a, sunindextype n_run_time, const sunindextype* pivots,
-           double* __restrict b) {
-  const sunindextype n = N > 0 ? N : n_run_time;
-  for (sunindextype k = 0; k < n; ++k)
-    if (pivots[k] != k) std::swap(b[k], b[pivots[k]]);
-  for (sunindextype k = 0; k + 1 < n; ++k) {  // L y = P b
-    const double* col_k = a + k * n;
-    const double b_k = b[k];
-    for (sunindextype i = k + 1; i < n; ++i) b[i] -= col_k[i] * b_k;
-  }
-  for (sunindextype k = n - 1; k > 0; --k) {  // U x = y
-    const double* col_k = a + k * n;
-    b[k] /= col_k[k];
-    const double b_k = b[k];
-    for (sunindextype i = 0; i < k; ++i) b[i] -= col_k[i] * b_k;
-  }
-  if (n > 0) b[0] /= a[0];
-}
-
-}  // namespace
-
 // Compile-time sizes: 16 = the Jagodnik 2010 arm (2 + 2 mechanical states,
 // 6 muscles x 2), the system every cost evaluation solves.
 sunindextype dense_lu_factor(double* a, sunindextype n, sunindextype* pivots) {
-  return n == 16 ? factor<16>(a, n, pivots) : factor<0>(a, n, pivots);
+  return n == 16 ? dense_lu::factor<16>(a, n, pivots) : dense_lu::factor<0>(a, n, pivots);
 }
 
 void dense_lu_solve(const double* a, sunindextype n, const sunindextype* pivots, double* b) {
   if (n == 16)
-    solve<16>(a, n, pivots, b);
+    dense_lu::solve<16>(a, n, pivots, b);
   else
-    solve<0>(a, n, pivots, b);
+    dense_lu::solve<0>(a, n, pivots, b);
 }
 
 namespace {

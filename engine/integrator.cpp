@@ -31,9 +31,9 @@ void validate(const IntegratorSettings& s) {
   if (s.max_events < 0) throw std::invalid_argument("integrator max_events must be >= 0");
   if (s.max_order < 1 || s.max_order > 5)
     throw std::invalid_argument("integrator.max_order must be in [1, 5]");
-  if (s.linear_solver != "dense_lu" && s.linear_solver != "sundials_dense")
+  if (s.linear_solver != "bordered_lu" && s.linear_solver != "dense_lu" && s.linear_solver != "sundials_dense")
     throw std::invalid_argument("integrator linear_solver = '" + s.linear_solver +
-                                "' is unknown (known: dense_lu, sundials_dense)");
+                                "' is unknown (known: bordered_lu, dense_lu, sundials_dense)");
   if (s.jacobian != "problem" && s.jacobian != "difference_quotient")
     throw std::invalid_argument("integrator jacobian = '" + s.jacobian +
                                 "' is unknown (known: problem, difference_quotient)");

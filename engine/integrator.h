@@ -5,6 +5,8 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace fesarm {
 
@@ -52,6 +54,13 @@ class OdeProblem {
     (void)t; (void)y; (void)fy; (void)increment; (void)J; (void)rhs_calls;
     return -1;
   }
+  // With has_jacobian(): diagonal blocks (first index, size <= 4) of states
+  // that couple to each other only through the remaining ("border") states,
+  // i.e. df_r/dy_j = 0 for r and j in different blocks (the arm: one block
+  // per muscle). The Newton systems are then solved by block elimination
+  // (engine/bordered_lu_solver.h), which checks the promise at every setup.
+  // Empty: no such structure.
+  virtual std::vector<std::pair<int, int>> jacobian_blocks() const { return {}; }
 };
 
 struct IntegratorSettings {
@@ -62,10 +71,15 @@ struct IntegratorSettings {
   double max_step_s = 0.0;        // 0 = no limit
   long max_events = 100000;       // per simulation; more is taken as chattering (IntegrationError)
   int max_order = 5;
-  // Dense linear solver of the Newton iterations: "dense_lu" (fesarm's,
-  // engine/dense_lu_solver.h, default) or "sundials_dense" (SUNDIALS'
-  // SUNLinSol_Dense). Same arithmetic, identical results; the first is faster.
-  std::string linear_solver = "dense_lu";
+  // Linear solver of the Newton iterations: "bordered_lu" (default) = block
+  // elimination where the problem's own Jacobian is used and the problem
+  // declares its block structure (OdeProblem::jacobian_blocks,
+  // engine/bordered_lu_solver.h; the Jagodnik arm: ~1/4 of the dense LU's
+  // operations per solve), else fesarm's dense LU; "dense_lu" = always
+  // fesarm's dense LU (engine/dense_lu_solver.h); "sundials_dense" =
+  // SUNDIALS' SUNLinSol_Dense. The two dense ones have the same arithmetic
+  // and identical results; block elimination rounds differently.
+  std::string linear_solver = "bordered_lu";
   // Vector kernels: true = compile-time-size loops for the sizes
   // engine/fixed_size_vector_ops.h has (16 states), false = SUNDIALS' serial
   // ones. Identical results; the first is faster.

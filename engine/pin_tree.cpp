@@ -114,10 +114,57 @@ std::optional<PinTree> extract_pin_tree(const S::MultibodySystem& system,
   return tree;
 }
 
+namespace {
+void outward_pass(const PinTree& tree, PinTreeData& data, const double* q, const double* u, const double* udot);
+
+// M and h of NB bodies with compile-time sizes (the planar arm: NB = 2),
+// the same sums as the run-time-size code below, in the same order.
+template <int NB>
+void mass_matrix_and_bias_fixed(const PinTree& tree, PinTreeData& data, Eigen::Matrix<double, NB, NB>& M,
+                                Eigen::Matrix<double, NB, 1>& h) {
+  M.setZero();
+  h.setZero();
+  for (int b = 0; b < NB; ++b) {
+    const PinTree::Body& body = tree.bodies[static_cast<std::size_t>(b)];
+    const PinTreeData::BodyKinematics& k = data.body[b];
+    Eigen::Matrix<double, 3, NB> Jv = Eigen::Matrix<double, 3, NB>::Zero(), Jw = Eigen::Matrix<double, 3, NB>::Zero();
+    for (int j = b; j >= 0; j = tree.bodies[static_cast<std::size_t>(j)].parent) {
+      const int c = tree.bodies[static_cast<std::size_t>(j)].u_index;
+      Jw.col(c) = data.body[j].axis_G;
+      Jv.col(c) = data.body[j].axis_G.cross(k.p_GBcm_m - data.body[j].p_GJo_m);
+    }
+    const Eigen::Vector3d Iw = k.I_Bcm_G * k.w_GB;
+    const Eigen::Matrix<double, 3, NB> IJw = k.I_Bcm_G * Jw;
+    M.noalias() += body.mass_kg * (Jv.transpose() * Jv);
+    M.noalias() += Jw.transpose() * IJw;
+    h.noalias() += Jv.transpose() * (body.mass_kg * (k.a0_GBcm - tree.gravity_G_mps2));
+    h.noalias() += Jw.transpose() * (k.I_Bcm_G * k.alpha0_GB + k.w_GB.cross(Iw));
+  }
+}
+
+// pin_tree_accelerations for NB bodies (fixed sizes; data.M and data.h are
+// filled as by the run-time-size path).
+template <int NB>
+void accelerations_fixed(const PinTree& tree, PinTreeData& data, const double* q, const double* u,
+                         const double* tau, double* udot) {
+  outward_pass(tree, data, q, u, nullptr);
+  Eigen::Matrix<double, NB, NB> M;
+  Eigen::Matrix<double, NB, 1> h;
+  mass_matrix_and_bias_fixed<NB>(tree, data, M, h);
+  for (int i = 0; i < NB; ++i) h[i] = tau[i] - h[i];
+  data.M = M;  // as the run-time path leaves them: M and tau - h
+  data.h = h;
+  const Eigen::LLT<Eigen::Matrix<double, NB, NB>> llt(M);
+  const Eigen::Matrix<double, NB, 1> x = llt.solve(h);
+  for (int i = 0; i < NB; ++i) udot[i] = x[i];
+}
+}  // namespace
+
 void pin_tree_accelerations(const PinTree& tree, PinTreeData& data, const double* q,
                             const double* u, const double* tau, double* udot) {
-  pin_tree_mass_matrix_and_bias(tree, data, q, u);
   const int nb = static_cast<int>(tree.bodies.size());
+  if (nb == 2) return accelerations_fixed<2>(tree, data, q, u, tau, udot);  // the planar arm
+  pin_tree_mass_matrix_and_bias(tree, data, q, u);
   for (int i = 0; i < nb; ++i) data.h[i] = tau[i] - data.h[i];
   const Eigen::LLT<PinTreeData::Mat> llt(data.M);
   const PinTreeData::Vec x = llt.solve(data.h);

@@ -7,6 +7,7 @@
 // the old copies inside Simbody's libSimTKmath (see cmake/Dependencies.cmake).
 #include "engine/sundials_integrators.h"
 
+#include "engine/bordered_lu_solver.h"
 #include "engine/dense_lu_solver.h"
 #include "engine/fixed_size_vector_ops.h"
 
@@ -36,7 +37,8 @@ struct Sundials {
   N_Vector yp = nullptr;
   SUNMatrix A = nullptr;
   SUNLinearSolver LS = nullptr;
-  Sundials(int n, bool with_yp, const std::string& linear_solver, bool fixed_size_vectors) {
+  Sundials(int n, bool with_yp, const std::string& linear_solver, bool fixed_size_vectors,
+           const std::vector<std::pair<int, int>>& blocks = {}) {
     if (SUNContext_Create(nullptr, &ctx) != 0) throw std::runtime_error("SUNContext_Create failed");
     y = N_VNew_Serial(n, ctx);
     if (with_yp) yp = N_VNew_Serial(n, ctx);
@@ -45,8 +47,12 @@ struct Sundials {
       if (yp) use_fixed_size_vector_ops(yp);
     }
     A = SUNDenseMatrix(n, n, ctx);
-    LS = linear_solver == "sundials_dense" ? SUNLinSol_Dense(y, A, ctx)
-                                           : make_dense_lu_solver(y, A, ctx);
+    if (linear_solver == "sundials_dense")
+      LS = SUNLinSol_Dense(y, A, ctx);
+    else if (!blocks.empty() && (LS = make_bordered_lu_solver(y, A, ctx, blocks)) != nullptr)
+      ;  // block elimination
+    else
+      LS = make_dense_lu_solver(y, A, ctx);
     if (!y || !A || !LS || (with_yp && !yp)) throw std::runtime_error("SUNDIALS allocation failed");
   }
   ~Sundials() {
@@ -117,10 +123,16 @@ std::string sundials_message(const char* method, const char* what, int flag, dou
 constexpr long kOwnJacobianMsbj = 8;
 constexpr long kOwnJacobianMsbp = 10;
 
+// The problem's Jacobian blocks when its own Jacobian and block elimination are used.
+std::vector<std::pair<int, int>> block_structure(const IntegratorSettings& s, const OdeProblem& p) {
+  if (s.linear_solver != "bordered_lu" || s.jacobian != "problem" || !p.has_jacobian()) return {};
+  return p.jacobian_blocks();
+}
+
 class CvodeIntegrator final : public Integrator {
  public:
   CvodeIntegrator(const IntegratorSettings& s, OdeProblem& p)
-      : settings_(s), n_(p.size()), sun_(n_, false, s.linear_solver, s.fixed_size_vectors) {
+      : settings_(s), n_(p.size()), sun_(n_, false, s.linear_solver, s.fixed_size_vectors, block_structure(s, p)) {
     cb_.problem = &p;
     cb_.n = n_;
   }

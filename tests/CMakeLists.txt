@@ -33,7 +33,7 @@ fesarm_add_test(test_muscles test_muscles.cpp test_new_muscle_model.cpp test_rec
 fesarm_add_test(test_planar_arm test_planar_arm.cpp test_pin_tree.cpp test_added_inertia.cpp test_arm_jacobian.cpp)
 fesarm_add_test(test_cvode_with_simbody test_cvode_with_simbody.cpp)
 target_link_libraries(test_cvode_with_simbody PRIVATE ${CMAKE_DL_LIBS})
-fesarm_add_test(test_dense_lu_solver test_dense_lu_solver.cpp test_fixed_size_vector_ops.cpp)
+fesarm_add_test(test_dense_lu_solver test_dense_lu_solver.cpp test_fixed_size_vector_ops.cpp test_bordered_lu_solver.cpp)
 fesarm_add_test(test_config test_config.cpp)
 fesarm_add_test(test_simulate_arms test_simulate_arms.cpp)
 
