@@ -23,7 +23,7 @@ ArmSystem::ArmSystem(const Model& model, const Controller& controller)
       jac_f_(static_cast<std::size_t>(n_)),
       last_rhs_y_(static_cast<std::size_t>(n_)) {}
 
-void ArmSystem::front_stages(double t, const double* y) {
+void ArmSystem::front_stages(double t, const double* y, bool with_forces) {
   data_at_last_rhs_ = false;
   data_.time_s = t;
   for (int i = 0; i < nq_; ++i) data_.q[i] = y[i];
@@ -36,13 +36,16 @@ void ArmSystem::front_stages(double t, const double* y) {
   ControllerOutput out{data_.excitation, data_.coordinate_tau_Nm, &data_.added_inertia};
   controller_.compute(in, out);
   map_coordinate_forces(model_, data_);
-  compute_muscle_forces(model_, y + muscle_offset(), data_);
+  if (with_forces) compute_muscle_forces(model_, y + muscle_offset(), data_);
 }
 
 void ArmSystem::evaluate_outputs(double t, const double* y) { front_stages(t, y); }
 
 int ArmSystem::rhs(double t, const double* y, double* ydot) {
-  front_stages(t, y);
+  front_stages(t, y, false);
+  // The muscles' forces and their own derivatives in one call each (before
+  // the skeleton, which needs the forces; nothing below changes their inputs).
+  compute_muscle_forces_and_derivatives(model_, y + muscle_offset(), data_, ydot + muscle_offset());
   compute_generalized_forces(model_, data_);
   if (model_.reduced_tree()) {
     reduced_accelerations(model_, data_);  // rendered inertia included
@@ -55,7 +58,6 @@ int ArmSystem::rhs(double t, const double* y, double* ydot) {
   }
   for (int i = 0; i < nq_; ++i) ydot[i] = data_.qdot[i];
   for (int i = 0; i < nu_; ++i) ydot[nq_ + i] = data_.udot[i];
-  compute_muscle_derivatives(model_, y + muscle_offset(), data_, ydot + muscle_offset());
   if (controller_.num_states() > 0) {
     ControllerInput in{t, data_.coordinates.c, data_.coordinates.cdot, y + controller_offset()};
     controller_.state_derivatives(in, ydot + controller_offset());

@@ -54,7 +54,8 @@ class ArmSystem final : public OdeProblem {
   const Model& model() const { return model_; }
 
  private:
-  void front_stages(double t, const double* y);  // paths, coordinates, controller, forces
+  // paths, coordinates, controller and (with_forces) the muscle forces
+  void front_stages(double t, const double* y, bool with_forces = true);
   // The modes of the joints at rest (stuck, or sliding either way), chosen
   // together so that Coulomb's law with stiction holds for all of them.
   // Joints in must_slide are not offered the held mode.

@@ -83,8 +83,7 @@ int ArmSystem::jacobian(double t, const double* y, const double* fy, const doubl
       for (int s = 0; s < k; ++s) {
         const int j = o + s;
         x[s] = y[j] + increment[j];
-        const double F = m.force_N(x, path);
-        m.derivatives(x, e, path, xdot);
+        const double F = m.force_and_derivatives(x, e, path, xdot);
         x[s] = y[j];
         const double inc_inv = 1.0 / increment[j];
         double* col = J + static_cast<std::ptrdiff_t>(j) * n;

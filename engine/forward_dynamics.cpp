@@ -63,9 +63,22 @@ void compute_muscle_forces(const Model& model, const double* muscle_x, Data& dat
         muscle_x + model.muscle_state_offset(i), {data.muscle_length_m[i], data.muscle_speed_mps[i]});
 }
 
+void compute_muscle_forces_and_derivatives(const Model& model, const double* muscle_x, Data& data, double* xdot) {
+  for (int i = 0; i < model.num_muscles(); ++i) {
+    const int o = model.muscle_state_offset(i);
+    data.muscle_force_N[i] = model.muscle(i).force_and_derivatives(
+        muscle_x + o, data.excitation[i], {data.muscle_length_m[i], data.muscle_speed_mps[i]}, xdot + o);
+  }
+}
+
 void compute_generalized_forces(const Model& model, Data& data) {
   // eq. (1), Jagodnik 2010: tau = R(phi) F + C_friction
-  data.tau_Nm.noalias() = data.moment_arm_m.transpose() * data.muscle_force_N;
+  const int nm = model.num_muscles();
+  for (int j = 0; j < model.nu(); ++j) {  // R^T F as a loop: Eigen's run-time-size product costs more for 6 x 2
+    double tau = 0.0;
+    for (int i = 0; i < nm; ++i) tau += data.moment_arm_m(i, j) * data.muscle_force_N[i];
+    data.tau_Nm[j] = tau;
+  }
   const auto& fr = model.friction();
   for (int j = 0; j < model.nu(); ++j) {
     const JointFriction& f = fr[static_cast<std::size_t>(j)];

@@ -13,6 +13,9 @@ namespace fesarm {
 
 void compute_muscle_paths(const Model& model, Data& data);
 void compute_muscle_forces(const Model& model, const double* muscle_x, Data& data);
+// Steps 2 and 5 in one call per muscle (MuscleModel::force_and_derivatives;
+// the same values): the tendon forces into data and the derivatives into xdot.
+void compute_muscle_forces_and_derivatives(const Model& model, const double* muscle_x, Data& data, double* xdot);
 void compute_generalized_forces(const Model& model, Data& data);
 void compute_accelerations(const Model& model, Data& data);
 void compute_muscle_derivatives(const Model& model, const double* muscle_x, const Data& data,

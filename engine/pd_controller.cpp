@@ -24,13 +24,24 @@ std::vector<double> PDController::initial_states() const {
 }
 
 void PDController::compute(const ControllerInput& in, ControllerOutput& out) const {
-  const Eigen::Index n = target_.size();
-  // eq. (3), Jagodnik 2010: u = G (s - s0), s0 = (targets, 0)
-  out.excitation.noalias() = gains_.leftCols(n) * (in.q.head(n) - target_);
-  out.excitation.noalias() += gains_.rightCols(n) * in.u.head(n);
-  if (integral_gains_.cols() > 0)
-    out.excitation.noalias() += integral_gains_ * Eigen::Map<const Eigen::VectorXd>(in.x, n);
-  out.excitation = out.excitation.cwiseMax(0.0).cwiseMin(1.0);
+  const Eigen::Index n = target_.size(), m = gains_.rows();
+  const bool integral = integral_gains_.cols() > 0;
+  // eq. (3), Jagodnik 2010: u = G (s - s0), s0 = (targets, 0). Loops rather
+  // than Eigen products: the product of a matrix with an expression
+  // (q - target) evaluates it into a heap temporary on every call.
+  for (Eigen::Index i = 0; i < m; ++i) {
+    double e = 0.0;
+    for (Eigen::Index j = 0; j < n; ++j) e += gains_(i, j) * (in.q[j] - target_[j]);
+    double d = 0.0;
+    for (Eigen::Index j = 0; j < n; ++j) d += gains_(i, n + j) * in.u[j];
+    e += d;
+    if (integral) {
+      double x = 0.0;
+      for (Eigen::Index j = 0; j < n; ++j) x += integral_gains_(i, j) * in.x[j];
+      e += x;
+    }
+    out.excitation[i] = e < 0.0 ? 0.0 : (e > 1.0 ? 1.0 : e);  // cwiseMax(0).cwiseMin(1)
+  }
 }
 
 void PDController::state_derivatives(const ControllerInput& in, double* xdot) const {

@@ -17,13 +17,6 @@ Eigen::Matrix3d to_eigen(const S::Rotation& R) {
 
 Eigen::Vector3d to_eigen(const S::Vec3& v) { return {v[0], v[1], v[2]}; }
 
-Eigen::Matrix3d rotation_z(double angle_rad) {
-  const double c = std::cos(angle_rad), s = std::sin(angle_rad);
-  Eigen::Matrix3d R;
-  R << c, -s, 0, s, c, 0, 0, 0, 1;
-  return R;
-}
-
 // udot from Simbody for the same inputs (the reference for the check).
 void simbody_accelerations(const S::MultibodySystem& system, const S::SimbodyMatterSubsystem& matter,
                            S::State& s, const S::Vector& tau, S::Vector& udot) {
@@ -63,6 +56,8 @@ std::optional<PinTree> extract_pin_tree(const S::MultibodySystem& system,
     const S::Inertia I = mp.calcCentralInertia();
     const S::Vec3 d = I.getMoments(), o = I.getProducts();  // (xx, yy, zz), (xy, xz, yz)
     body.I_Bcm_B_kgm2 << d[0], o[0], o[1], o[0], d[1], o[2], o[1], o[2], d[2];
+    body.R_PF_is_identity = body.R_PF == Eigen::Matrix3d::Identity();
+    body.R_MB_is_identity = body.R_MB == Eigen::Matrix3d::Identity();
     body.q_index = mb.getFirstQIndex(model_state);
     body.u_index = mb.getFirstUIndex(model_state);
   }
@@ -191,7 +186,7 @@ void outward_pass(const PinTree& tree, PinTreeData& data, const double* q, const
       w_GP = p.w_GB;
       alpha0_GP = p.alpha0_GB;
     }
-    const Eigen::Matrix3d R_GF = R_GP * body.R_PF;
+    const Eigen::Matrix3d R_GF = body.R_PF_is_identity ? R_GP : Eigen::Matrix3d(R_GP * body.R_PF);
     k.p_GJo_m = p_GPo + R_GP * body.p_PFo_m;
     k.axis_G = R_GF.col(2);
     if (body.parent >= 0) {
@@ -201,8 +196,16 @@ void outward_pass(const PinTree& tree, PinTreeData& data, const double* q, const
       const Eigen::Vector3d r = k.p_GJo_m - p.p_GBcm_m;
       a0_Jo = p.a0_GBcm + alpha0_GP.cross(r) + w_GP.cross(w_GP.cross(r));
     }
-    const Eigen::Matrix3d R_GM = R_GF * rotation_z(qb);
-    k.R_GB = R_GM * body.R_MB;
+    // R_GM = R_GF Rz(q): only the first two columns turn.
+    const double c = std::cos(qb), s = std::sin(qb);
+    Eigen::Matrix3d R_GM;
+    R_GM.col(0) = c * R_GF.col(0) + s * R_GF.col(1);
+    R_GM.col(1) = c * R_GF.col(1) - s * R_GF.col(0);
+    R_GM.col(2) = R_GF.col(2);
+    if (body.R_MB_is_identity)
+      k.R_GB = R_GM;
+    else
+      k.R_GB = R_GM * body.R_MB;
     const Eigen::Vector3d p_GBo = k.p_GJo_m + R_GM * body.p_MBo_m;
     k.p_GBcm_m = p_GBo + k.R_GB * body.p_BBcm_m;
     k.I_Bcm_G = k.R_GB * body.I_Bcm_B_kgm2 * k.R_GB.transpose();

@@ -40,6 +40,7 @@ struct PinTree {
     Eigen::Vector3d p_BBcm_m;            // centre of mass in B
     Eigen::Matrix3d I_Bcm_B_kgm2;        // central inertia, expressed in B
     int q_index = 0, u_index = 0;        // into Simbody's q and u
+    bool R_PF_is_identity = false, R_MB_is_identity = false;  // exactly (skips the products)
   };
   std::vector<Body> bodies;              // parents before children
   Eigen::Vector3d gravity_G_mps2 = Eigen::Vector3d::Zero();

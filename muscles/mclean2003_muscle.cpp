@@ -91,6 +91,18 @@ void McLean2003Muscle::residual(const double* x, const double* xdot, double exci
          (c * hill::force_velocity(v, k_.fv) + k_.damping * v);
 }
 
+double McLean2003Muscle::force_and_derivatives(const double* x, double excitation, const MusclePathState& path,
+                                               double* xdot) const {
+  // derivatives() and force_N() with the tendon force evaluated once.
+  const double a = x[0];
+  const double lce = x[1];
+  xdot[0] = activation_rate(a, excitation);
+  const double c = std::max(a, 0.0) * hill::force_length(lce, k_.fl_width);
+  const double f_see = tendon_force_norm(lce, path.length_m);
+  xdot[1] = hill::solve_fibre_velocity(f_see, c, k_.damping, k_.fv);
+  return params_.max_isometric_force_N * f_see;
+}
+
 double McLean2003Muscle::force_N(const double* x, const MusclePathState& path) const {
   return params_.max_isometric_force_N * tendon_force_norm(x[1], path.length_m);
 }

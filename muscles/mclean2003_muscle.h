@@ -36,6 +36,8 @@ class McLean2003Muscle final : public MuscleModel {
                    double* xdot) const override;
   void residual(const double* x, const double* xdot, double excitation,
                 const MusclePathState& path, double* r) const override;
+  double force_and_derivatives(const double* x, double excitation, const MusclePathState& path,
+                               double* xdot) const override;
   double force_N(const double* x, const MusclePathState& path) const override;
   double force_length_derivative_N_per_m(const double* x, const MusclePathState& path) const override;
   void equilibrium_states(double activation, double length_m, double* x) const override;

@@ -56,6 +56,16 @@ class MuscleModel {
   // and the path's length and lengthening speed.
   virtual double force_N(const double* x, const MusclePathState& path) const = 0;
 
+  // Both in one call (the engine's right-hand side and its Jacobian need
+  // both at the same x): writes derivatives() into xdot and returns
+  // force_N(), bit for bit; models whose two share work (the tendon force of
+  // a Hill model) override it.
+  virtual double force_and_derivatives(const double* x, double excitation, const MusclePathState& path,
+                                       double* xdot) const {
+    derivatives(x, excitation, path, xdot);
+    return force_N(x, path);
+  }
+
   // dF/dLm (N/m) at fixed muscle states: the instantaneous series stiffness
   // seen by the skeleton (needed by stiffness analyses).
   virtual double force_length_derivative_N_per_m(const double* x,

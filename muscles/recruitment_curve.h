@@ -42,6 +42,10 @@ class RecruitedMuscle final : public MuscleModel {
   double force_N(const double* x, const MusclePathState& path) const override {
     return inner_->force_N(x, path);
   }
+  double force_and_derivatives(const double* x, double u, const MusclePathState& path,
+                               double* xdot) const override {
+    return inner_->force_and_derivatives(x, curve_(u), path, xdot);
+  }
   double force_length_derivative_N_per_m(const double* x, const MusclePathState& path) const override {
     return inner_->force_length_derivative_N_per_m(x, path);
   }
