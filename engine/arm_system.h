@@ -32,6 +32,9 @@ class ArmSystem final : public OdeProblem {
   bool has_jacobian() const override;
   int jacobian(double t, const double* y, const double* fy, const double* increment, double* J,
                long* rhs_calls) override;
+  // One block per muscle (its states): muscles couple only through q, u
+  // and the controller's states.
+  std::vector<std::pair<int, int>> jacobian_blocks() const override;
 
   // Stick-slip friction events (engine/stick_slip_friction.h): one switching
   // function per joint when the model has stick-slip friction, else none.
@@ -54,7 +57,8 @@ class ArmSystem final : public OdeProblem {
   const Model& model() const { return model_; }
 
  private:
-  void front_stages(double t, const double* y);  // paths, coordinates, controller, forces
+  // paths, coordinates, controller and (with_forces) the muscle forces
+  void front_stages(double t, const double* y, bool with_forces = true);
   // The modes of the joints at rest (stuck, or sliding either way), chosen
   // together so that Coulomb's law with stiction holds for all of them.
   // Joints in must_slide are not offered the held mode.
