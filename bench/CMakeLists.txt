@@ -2,7 +2,7 @@
 add_executable(bench_planar bench_planar.cpp)
 target_link_libraries(bench_planar PRIVATE fesarm::arm_models fesarm::engine)
 
-foreach(sub holzbaur2005)
+foreach(sub holzbaur2005 liao)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt AND NOT sub IN_LIST FESARM_SKIP_SUBDIRS)
     add_subdirectory(${sub})
   endif()

@@ -18,6 +18,11 @@ template <class T>
 struct Kinematics {
   std::vector<T> coord;            // every file coordinate
   std::vector<Xform<T>> X_TB;      // pose of every evaluated body in the thorax (= ground)
+  // Wrap-object frames, per wrap object of the file (eval_wrap_frames; empty:
+  // muscle_length composes them itself): X_TW, its inverse X_WT and X_WT's value.
+  std::vector<Xform<T>> X_TW, X_WT;
+  std::vector<Xform<double>> X_WT_value;
+  std::vector<char> wrap_done;     // scratch of eval_wrap_frames
 };
 
 // Seed q as variables (Dual) or plain values.
@@ -142,23 +147,28 @@ Xform<double> value_of(const Xform<T>& x) {
   return r;
 }
 
-// Wrap of the segment a-b (thorax frame). The decision (wrap or not) is made
-// on values first, so that segments that do not wrap cost no derivative work.
+// The frames of every wrap object the arm's muscles use, once per posture
+// (shared by all muscles; k from eval_kinematics).
 template <class T>
-WrapHit<T> wrap_segment(const OsimWrapObject& wo, const Xform<T>& X_TW, const Xform<T>& X_WT,
-                        const Xform<double>& X_WT_value, const V3<T>& a_T, const V3<T>& b_T,
-                        const WrapBranch* prev = nullptr, WrapBranch* chosen = nullptr) {
-  WrapHit<T> h;
-  if (!std::is_same<T, double>::value) {
-    const WrapHit<double> hv = wrap_in_frame(wo, X_WT_value * value_of(a_T), X_WT_value * value_of(b_T), prev);
-    if (hv.code != WrapCode::Wrapped && hv.code != WrapCode::Mandatory) { h.code = hv.code; return h; }
+void eval_wrap_frames(const HolzbaurArm& arm, Kinematics<T>& k) {
+  const OsimModel& m = arm.osim();
+  const std::size_t nwo = m.wrap_objects.size();
+  k.X_TW.resize(nwo);
+  k.X_WT.resize(nwo);
+  k.X_WT_value.resize(nwo);
+  k.wrap_done.assign(nwo, 0);
+  for (int i = 0; i < arm.num_muscles(); ++i) {
+    const OsimMuscle& mu = m.muscles[static_cast<std::size_t>(arm.muscle(i).osim_index)];
+    for (const OsimPathWrap& pw : mu.wraps) {
+      const std::size_t w = static_cast<std::size_t>(pw.wrap_object);
+      if (k.wrap_done[w]) continue;
+      k.wrap_done[w] = 1;
+      const OsimWrapObject& wo = m.wrap_objects[w];
+      k.X_TW[w] = compose(k.X_TB[static_cast<std::size_t>(wo.body)], wo.X_BW);
+      k.X_WT[w] = k.X_TW[w].inverse();
+      k.X_WT_value[w] = value_of(k.X_WT[w]);
+    }
   }
-  h = wrap_in_frame(wo, X_WT * a_T, X_WT * b_T, prev, chosen);
-  if (h.code == WrapCode::Wrapped || h.code == WrapCode::Mandatory) {
-    h.r1 = X_TW * h.r1;
-    h.r2 = X_TW * h.r2;
-  }
-  return h;
 }
 
 // Muscle-tendon length with OpenSim's GeometryPath semantics
@@ -203,13 +213,20 @@ T muscle_length(const HolzbaurArm& arm, int muscle, const Kinematics<T>& k, unsi
     std::vector<int> order(static_cast<std::size_t>(nw));
     for (int i = 0; i < nw; ++i) order[i] = i;
     std::vector<WrapCode> result(static_cast<std::size_t>(nw), WrapCode::NoWrap);
-    std::vector<Xform<T>> X_TWs(static_cast<std::size_t>(nw)), X_WTs(static_cast<std::size_t>(nw));
-    std::vector<Xform<double>> X_WTv(static_cast<std::size_t>(nw));
-    for (int i = 0; i < nw; ++i) {
-      const OsimWrapObject& wo = m.wrap_objects[static_cast<std::size_t>(mu.wraps[static_cast<std::size_t>(i)].wrap_object)];
-      X_TWs[i] = compose(k.X_TB[static_cast<std::size_t>(wo.body)], wo.X_BW);
-      X_WTs[i] = X_TWs[i].inverse();
-      X_WTv[i] = value_of(X_WTs[i]);
+    // Wrap frames: shared ones from eval_wrap_frames, else composed here.
+    const bool shared = !k.X_TW.empty();
+    std::vector<Xform<T>> X_TWs, X_WTs;
+    std::vector<Xform<double>> X_WTv;
+    if (!shared) {
+      X_TWs.resize(static_cast<std::size_t>(nw));
+      X_WTs.resize(static_cast<std::size_t>(nw));
+      X_WTv.resize(static_cast<std::size_t>(nw));
+      for (int i = 0; i < nw; ++i) {
+        const OsimWrapObject& wo = m.wrap_objects[static_cast<std::size_t>(mu.wraps[static_cast<std::size_t>(i)].wrap_object)];
+        X_TWs[i] = compose(k.X_TB[static_cast<std::size_t>(wo.body)], wo.X_BW);
+        X_WTs[i] = X_TWs[i].inverse();
+        X_WTv[i] = value_of(X_WTs[i]);
+      }
     }
     const int max_iter = nw < 2 ? 1 : 8;
     double last_length = 1e300;
@@ -236,31 +253,40 @@ T muscle_length(const HolzbaurArm& arm, int muscle, const Kinematics<T>& k, unsi
           if (path[j].point == jr) end = static_cast<int>(j);
         }
         if (start < 0 || end < 0) break;
-        const Xform<T>& X_TW = X_TWs[static_cast<std::size_t>(wi)];
-        const Xform<T>& X_WT = X_WTs[static_cast<std::size_t>(wi)];
-        const Xform<double>& X_WT_value = X_WTv[static_cast<std::size_t>(wi)];
+        const std::size_t wf = static_cast<std::size_t>(pw.wrap_object);
+        const Xform<T>& X_TW = shared ? k.X_TW[wf] : X_TWs[static_cast<std::size_t>(wi)];
+        const Xform<T>& X_WT = shared ? k.X_WT[wf] : X_WTs[static_cast<std::size_t>(wi)];
+        const Xform<double>& X_WT_value = shared ? k.X_WT_value[wf] : X_WTv[static_cast<std::size_t>(wi)];
         bool found = false;
         int best_at = -1;
         WrapHit<T> best;
         const WrapBranch* prev = memory ? &(*memory)[static_cast<std::size_t>(wi)] : nullptr;
         WrapBranch branch, best_branch;
         double min_change = 1e300;
+        // The candidates on values; derivatives (T) only for the one taken.
+        const Xform<double> X_TW_value = value_of(X_TW);
         for (int p1 = start; p1 < end; ++p1) {
           const int p2 = p1 + 1;
           const PathNode<T>& a = path[static_cast<std::size_t>(p1)];
           const PathNode<T>& b = path[static_cast<std::size_t>(p2)];
           if (a.wrap >= 0 && b.wrap >= 0 && a.wrap == b.wrap) continue;
           branch = WrapBranch{};
-          WrapHit<T> h = wrap_segment(wo, X_TW, X_WT, X_WT_value, a.p_T, b.p_T, prev, memory ? &branch : nullptr);
+          const V3<double> av = value_of(a.p_T), bv = value_of(b.p_T);
+          const WrapHit<double> h =
+              wrap_in_frame(wo, X_WT_value * av, X_WT_value * bv, prev, memory ? &branch : nullptr);
           result[oi] = h.code;
-          if (h.code == WrapCode::Mandatory) { best = h; best_at = p1; best_branch = branch; found = true; break; }
+          if (h.code == WrapCode::Mandatory) { best_at = p1; best_branch = branch; found = true; break; }
           if (h.code == WrapCode::Wrapped) {
-            const V3<double> av = value_of(a.p_T), bv = value_of(b.p_T);
-            const double change = norm(value_of(h.r1) - av) + value_of(h.arc_m) + norm(bv - value_of(h.r2)) - norm(bv - av);
-            if (change < min_change) { min_change = change; best = h; best_at = p1; best_branch = branch; found = true; }
+            const double change = norm(X_TW_value * h.r1 - av) + h.arc_m + norm(bv - X_TW_value * h.r2) - norm(bv - av);
+            if (change < min_change) { min_change = change; best_at = p1; best_branch = branch; found = true; }
           }
         }
         if (found) {
+          const PathNode<T>& a = path[static_cast<std::size_t>(best_at)];
+          const PathNode<T>& b = path[static_cast<std::size_t>(best_at + 1)];
+          best = wrap_in_frame(wo, X_WT * a.p_T, X_WT * b.p_T, prev, memory ? &best_branch : nullptr);
+          best.r1 = X_TW * best.r1;
+          best.r2 = X_TW * best.r2;
           PathNode<T> n1, n2;
           n1.p_T = best.r1; n1.wrap = wi;
           n2.p_T = best.r2; n2.wrap = wi; n2.second = true; n2.arc = best.arc_m;

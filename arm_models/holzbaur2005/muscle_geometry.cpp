@@ -43,6 +43,7 @@ void compute_muscle_geometry(const HolzbaurArm& arm, HolzbaurData& data, const E
   holz::seed(q.data(), qd);
   holz::Kinematics<D1> k;
   holz::eval_kinematics(arm, qd, k);
+  holz::eval_wrap_frames(arm, k);
   geometry_from(arm, data, q, k);
 }
 
@@ -52,6 +53,7 @@ void compute_muscle_geometry_and_gravity(const HolzbaurArm& arm, HolzbaurData& d
   holz::seed(q.data(), qd);
   holz::Kinematics<D1> k;
   holz::eval_kinematics(arm, qd, k);
+  holz::eval_wrap_frames(arm, k);
   geometry_from(arm, data, q, k);
   D1 V(0.0);
   const double g = arm.options().gravity_mps2;
@@ -65,6 +67,7 @@ Eigen::VectorXd muscle_lengths_m(const HolzbaurArm& arm, HolzbaurData& data, con
   check(q);
   holz::Kinematics<double> k;
   holz::eval_kinematics(arm, q.data(), k);
+  holz::eval_wrap_frames(arm, k);
   Eigen::VectorXd L(arm.num_muscles());
   data.wraps_engaged.resize(static_cast<std::size_t>(arm.num_muscles()));
   for (int i = 0; i < arm.num_muscles(); ++i)
@@ -80,6 +83,7 @@ std::array<Eigen::MatrixXd, kHolzbaurDofs> moment_arm_derivatives(const Holzbaur
   holz::seed(q.data(), qd);
   holz::Kinematics<D2> k;
   holz::eval_kinematics(arm, qd, k);
+  holz::eval_wrap_frames(arm, k);
   std::array<Eigen::MatrixXd, kHolzbaurDofs> dR;
   for (auto& m : dR) m.resize(arm.num_muscles(), kHolzbaurDofs);
   for (int i = 0; i < arm.num_muscles(); ++i) {
