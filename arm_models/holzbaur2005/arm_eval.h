@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "arm_models/holzbaur2005/holzbaur2005_arm.h"
+#include "arm_models/holzbaur2005/kinematics.h"
 #include "arm_models/holzbaur2005/wrap_geometry.h"
 
 namespace fesarm {
@@ -13,17 +14,6 @@ namespace holz {
 
 using D1 = Dual<double, kHolzbaurDofs>;
 using D2 = Dual<D1, kHolzbaurDofs>;
-
-template <class T>
-struct Kinematics {
-  std::vector<T> coord;            // every file coordinate
-  std::vector<Xform<T>> X_TB;      // pose of every evaluated body in the thorax (= ground)
-  // Wrap-object frames, per wrap object of the file (eval_wrap_frames; empty:
-  // muscle_length composes them itself): X_TW, its inverse X_WT and X_WT's value.
-  std::vector<Xform<T>> X_TW, X_WT;
-  std::vector<Xform<double>> X_WT_value;
-  std::vector<char> wrap_done;     // scratch of eval_wrap_frames
-};
 
 // Seed q as variables (Dual) or plain values.
 inline void seed(const double* q, double* out) { for (int i = 0; i < kHolzbaurDofs; ++i) out[i] = q[i]; }

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "arm_models/holzbaur2005/kinematics.h"
 #include "arm_models/holzbaur2005/osim_model.h"
 #include "arm_models/holzbaur2005/wrap_memory.h"
 #include "engine/model.h"
@@ -146,6 +147,10 @@ struct HolzbaurData {
   // Branches of the last evaluation (used only with
   // HolzbaurArmOptions::previous_wrap_memory; reset_wrap_memory forgets them).
   holz::WrapMemory wrap_memory;
+  // Kinematics scratch of compute_muscle_geometry* (first derivatives) and of
+  // muscle_lengths_m (values): reused, so a call allocates nothing.
+  holz::Kinematics<Dual<double, kHolzbaurDofs>> kinematics_d1;
+  holz::Kinematics<double> kinematics;
 };
 HolzbaurData make_holzbaur_data(const HolzbaurArm& arm);
 void reset_wrap_memory(HolzbaurData& data);

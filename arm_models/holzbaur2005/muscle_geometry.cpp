@@ -41,7 +41,7 @@ void compute_muscle_geometry(const HolzbaurArm& arm, HolzbaurData& data, const E
   check(q);
   D1 qd[kHolzbaurDofs];
   holz::seed(q.data(), qd);
-  holz::Kinematics<D1> k;
+  holz::Kinematics<D1>& k = data.kinematics_d1;
   holz::eval_kinematics(arm, qd, k);
   holz::eval_wrap_frames(arm, k);
   geometry_from(arm, data, q, k);
@@ -51,7 +51,7 @@ void compute_muscle_geometry_and_gravity(const HolzbaurArm& arm, HolzbaurData& d
   check(q);
   D1 qd[kHolzbaurDofs];
   holz::seed(q.data(), qd);
-  holz::Kinematics<D1> k;
+  holz::Kinematics<D1>& k = data.kinematics_d1;
   holz::eval_kinematics(arm, qd, k);
   holz::eval_wrap_frames(arm, k);
   geometry_from(arm, data, q, k);
@@ -65,7 +65,7 @@ void compute_muscle_geometry_and_gravity(const HolzbaurArm& arm, HolzbaurData& d
 
 Eigen::VectorXd muscle_lengths_m(const HolzbaurArm& arm, HolzbaurData& data, const Eigen::VectorXd& q) {
   check(q);
-  holz::Kinematics<double> k;
+  holz::Kinematics<double>& k = data.kinematics;
   holz::eval_kinematics(arm, q.data(), k);
   holz::eval_wrap_frames(arm, k);
   Eigen::VectorXd L(arm.num_muscles());

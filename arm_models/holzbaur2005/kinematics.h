@@ -1,0 +1,26 @@
+#pragma once
+// The evaluated kinematics of one posture (scalar T = double or Dual): every
+// file coordinate, the pose of every evaluated body and the frames of the
+// wrap objects the muscles use. Filled by eval_kinematics and
+// eval_wrap_frames (arm_eval.h); kept in HolzbaurData as reusable scratch so
+// that an evaluation allocates nothing once the vectors have their sizes.
+#include <vector>
+
+#include "arm_models/holzbaur2005/spatial.h"
+
+namespace fesarm {
+namespace holz {
+
+template <class T>
+struct Kinematics {
+  std::vector<T> coord;            // every file coordinate
+  std::vector<Xform<T>> X_TB;      // pose of every evaluated body in the thorax (= ground)
+  // Wrap-object frames, per wrap object of the file (eval_wrap_frames; empty:
+  // muscle_length composes them itself): X_TW, its inverse X_WT and X_WT's value.
+  std::vector<Xform<T>> X_TW, X_WT;
+  std::vector<Xform<double>> X_WT_value;
+  std::vector<char> wrap_done;     // scratch of eval_wrap_frames
+};
+
+}  // namespace holz
+}  // namespace fesarm
