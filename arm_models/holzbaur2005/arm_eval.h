@@ -2,6 +2,8 @@
 // Templated evaluation of the arm's kinematics and muscle paths (scalar T =
 // double, Dual<double, 5> for first derivatives, Dual<Dual<double,5>,5> for
 // second derivatives). Internal to the holzbaur2005 library.
+#include <array>
+#include <stdexcept>
 #include <type_traits>
 #include <vector>
 
@@ -75,17 +77,6 @@ void eval_kinematics(const HolzbaurArm& arm, const T* q, Kinematics<T>& k, bool 
     k.X_TB[b] = compose(X_TF * joint_transform(j, k.coord, m.functions), arm.X_MB()[static_cast<std::size_t>(b)]);
   }
 }
-
-// One point of the current path: a (fixed/conditional/moving) path point, or a
-// wrap tangent point (wrap = index of the PathWrap, second = r2).
-template <class T>
-struct PathNode {
-  V3<T> p_T;          // in the thorax frame
-  int wrap = -1;
-  bool second = false;
-  T arc = T(0.0);     // r2 nodes: surface length from r1
-  int point = -1;     // index into the muscle's points (path points only)
-};
 
 template <class T>
 T segment_length(const std::vector<PathNode<T>>& path) {
@@ -178,8 +169,10 @@ T muscle_length(const HolzbaurArm& arm, int muscle, const Kinematics<T>& k, unsi
   const OsimModel& m = arm.osim();
   const OsimMuscle& mu = m.muscles[static_cast<std::size_t>(arm.muscle(muscle).osim_index)];
   const int np = static_cast<int>(mu.points.size());
-  std::vector<char> active(static_cast<std::size_t>(np), 1);
-  std::vector<PathNode<T>> path;
+  std::vector<char>& active = k.active;  // scratch of k: no allocation once sized
+  active.assign(static_cast<std::size_t>(np), 1);
+  std::vector<PathNode<T>>& path = k.path;
+  path.clear();
   path.reserve(static_cast<std::size_t>(np) + 2 * mu.wraps.size());
   for (int i = 0; i < np; ++i) {
     const OsimPathPoint& pp = mu.points[static_cast<std::size_t>(i)];
@@ -200,9 +193,11 @@ T muscle_length(const HolzbaurArm& arm, int muscle, const Kinematics<T>& k, unsi
     taken.assign(static_cast<std::size_t>(nw), WrapBranch{});
   }
   if (nw > 0) {
-    std::vector<int> order(static_cast<std::size_t>(nw));
-    for (int i = 0; i < nw; ++i) order[i] = i;
-    std::vector<WrapCode> result(static_cast<std::size_t>(nw), WrapCode::NoWrap);
+    if (nw > 32) throw std::invalid_argument("holzbaur2005: more than 32 path wraps on one muscle");
+    std::array<int, 32> order;
+    for (int i = 0; i < nw; ++i) order[static_cast<std::size_t>(i)] = i;
+    std::array<WrapCode, 32> result;
+    result.fill(WrapCode::NoWrap);
     // Wrap frames: shared ones from eval_wrap_frames, else composed here.
     const bool shared = !k.X_TW.empty();
     std::vector<Xform<T>> X_TWs, X_WTs;
@@ -302,7 +297,7 @@ T muscle_length(const HolzbaurArm& arm, int muscle, const Kinematics<T>& k, unsi
     for (int i = 0; i < nw; ++i)
       (*memory)[static_cast<std::size_t>(i)] = (in_path & (1u << i)) ? taken[static_cast<std::size_t>(i)] : WrapBranch{};
   const T L = segment_length(path);
-  if (path_out) *path_out = std::move(path);
+  if (path_out) *path_out = path;
   return L;
 }
 

@@ -11,6 +11,17 @@
 namespace fesarm {
 namespace holz {
 
+// One point of the current path: a (fixed/conditional/moving) path point, or a
+// wrap tangent point (wrap = index of the PathWrap, second = r2).
+template <class T>
+struct PathNode {
+  V3<T> p_T;          // in the thorax frame
+  int wrap = -1;
+  bool second = false;
+  T arc = T(0.0);     // r2 nodes: surface length from r1
+  int point = -1;     // index into the muscle's points (path points only)
+};
+
 template <class T>
 struct Kinematics {
   std::vector<T> coord;            // every file coordinate
@@ -20,6 +31,10 @@ struct Kinematics {
   std::vector<Xform<T>> X_TW, X_WT;
   std::vector<Xform<double>> X_WT_value;
   std::vector<char> wrap_done;     // scratch of eval_wrap_frames
+  // Scratch of muscle_length (one muscle at a time): the current path and
+  // the active path points.
+  mutable std::vector<PathNode<T>> path;
+  mutable std::vector<char> active;
 };
 
 }  // namespace holz
