@@ -23,6 +23,7 @@
 //    there and the path wraps over its side facing the hole ("+x"), i.e. the
 //    path passes through the hole.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <type_traits>
 
@@ -44,6 +45,19 @@ struct WrapHit {
 inline int dsign(double x) { return x >= 0.0 ? 1 : -1; }
 
 namespace detail {
+// cos and sin of the torus ring's 72 grid angles 2 pi k / 72 (wrap_torus's
+// coarse search; computed once, the same values as evaluating them in place).
+inline const std::array<std::array<double, 2>, 72>& torus_grid_cos_sin() {
+  static const std::array<std::array<double, 2>, 72> t = [] {
+    std::array<std::array<double, 2>, 72> r{};
+    for (int k = 0; k < 72; ++k) {
+      const double phi = 2.0 * M_PI * k / 72.0;
+      r[static_cast<std::size_t>(k)] = {std::cos(phi), std::sin(phi)};
+    }
+    return r;
+  }();
+  return t;
+}
 // 16-point Gauss-Legendre nodes/weights on [-1, 1].
 inline const double* gl16_nodes() {
   static const double x[8] = {0.0950125098376374, 0.2816035507792589, 0.4580167776572274, 0.6178762444026438,
@@ -576,19 +590,21 @@ WrapHit<T> wrap_torus(const V3<T>& p1, const V3<T>& p2, double R, double rt, int
   const V3<T> d = p2 - p1;
   const T dd = dot(d, d);
   double best = 0.0, fbest = 1e300;
+  const std::array<std::array<double, 2>, 72>& grid = detail::torus_grid_cos_sin();
+  const V3<double> pv = value_of(p1), dv = value_of(d);
   for (int k = 0; k < 72; ++k) {
     const double phi = 2.0 * M_PI * k / 72.0;
+    const double cphi = grid[static_cast<std::size_t>(k)][0], sphi = grid[static_cast<std::size_t>(k)][1];
     double f = 0.0;
     {
-      V3<double> pv = value_of(p1), dv = value_of(d);
-      V3<double> c(R * std::cos(phi), R * std::sin(phi), 0.0);
+      V3<double> c(R * cphi, R * sphi, 0.0);
       V3<double> w = c - pv;
       const double t = dot(w, dv) / dot(dv, dv);
       V3<double> e = w - t * dv;
       f = dot(e, e);
     }
     if (wrap_sign != 0) {
-      const V3<double> c(std::cos(phi), std::sin(phi), 0.0);
+      const V3<double> c(cphi, sphi, 0.0);
       if (dsign(c[wrap_axis]) != wrap_sign) continue;
     }
     if (f < fbest) { fbest = f; best = phi; }
