@@ -27,26 +27,51 @@ inline void seed(const double* q, D2* out) {
   }
 }
 
-// X_FM of a CustomJoint: R = R(a1,t1) R(a2,t2) R(a3,t3), p = sum t_k a_k.
+// X_FM of a CustomJoint, R = R(a1,t1) R(a2,t2) R(a3,t3), p = sum t_k a_k,
+// in parts: the rotation axes whose value does not depend on q (a constant
+// function of no coordinate) are multiplied in double, so that a joint whose
+// rotation is constant (the moving path-point bodies) carries no derivative
+// work in R (rotation_constant: R = R_const; else R in T).
 template <class T>
-Xform<T> joint_transform(const OsimJoint& j, const std::vector<T>& coord, const std::vector<OsimFunction>& fns) {
-  Xform<T> X;
+struct JointXform {
+  bool rotation_constant = true;
+  M33<double> R_const = M33<double>::identity();
+  M33<T> R = M33<T>::identity();
+  V3<T> p;
+};
+
+template <class T>
+JointXform<T> joint_transform_parts(const OsimJoint& j, const std::vector<T>& coord,
+                                    const std::vector<OsimFunction>& fns) {
+  JointXform<T> X;
   if (j.type != "CustomJoint") return X;
   bool first = true;
   for (int k = 0; k < 6; ++k) {
     const OsimTransformAxis& a = j.axes[k];
+    const bool constant = a.function >= 0 && a.coordinate < 0;
     T t;
+    double t_const = 0.0;
     if (a.function >= 0) {
       const OsimFunction& f = fns[static_cast<std::size_t>(a.function)];
       if (f.kind == OsimFunction::Kind::Constant && f.constant == 0.0) continue;  // no motion on this axis
-      t = a.coordinate >= 0 ? f(coord[static_cast<std::size_t>(a.coordinate)]) : f(T(0.0));
+      if (constant) t_const = f(0.0);
+      else t = f(coord[static_cast<std::size_t>(a.coordinate)]);
     } else {
       t = coord[static_cast<std::size_t>(a.coordinate)];  // identity of the coordinate
     }
     if (k < 3) {
-      if (first) { X.R = axis_rotation(a.axis, t); first = false; }
-      else X.R = X.R * axis_rotation(a.axis, t);
+      if (constant) {
+        if (X.rotation_constant) X.R_const = first ? axis_rotation(a.axis, t_const) : X.R_const * axis_rotation(a.axis, t_const);
+        else X.R = X.R * axis_rotation(a.axis, t_const);
+      } else if (X.rotation_constant) {
+        X.R = first ? axis_rotation(a.axis, t) : X.R_const * axis_rotation(a.axis, t);
+        X.rotation_constant = false;
+      } else {
+        X.R = X.R * axis_rotation(a.axis, t);
+      }
+      first = false;
     } else {
+      if (constant) t = T(t_const);
       for (int i = 0; i < 3; ++i) X.p[i] = X.p[i] + t * a.axis[i];
     }
   }
@@ -69,12 +94,24 @@ void eval_kinematics(const HolzbaurArm& arm, const T* q, Kinematics<T>& k, bool 
   k.X_TB[0] = Xform<T>();
   for (int b : arm.body_order(full)) {
     const OsimJoint& j = m.bodies[static_cast<std::size_t>(b)].joint;
+    const Xform<T>& X_TP = k.X_TB[static_cast<std::size_t>(j.parent)];
     if (arm.constant_joint(b)) {
-      k.X_TB[b] = compose(k.X_TB[static_cast<std::size_t>(j.parent)], arm.constant_X_PB(b));
+      k.X_TB[b] = compose(X_TP, arm.constant_X_PB(b));
       continue;
     }
-    const Xform<T> X_TF = compose(k.X_TB[static_cast<std::size_t>(j.parent)], j.X_PF);
-    k.X_TB[b] = compose(X_TF * joint_transform(j, k.coord, m.functions), arm.X_MB()[static_cast<std::size_t>(b)]);
+    // X_TB = X_TP X_PF X_FM X_MB; the identity factors (most X_PF, every X_MB of the file) skipped
+    const Xform<T> X_TF = is_identity(j.X_PF) ? X_TP : compose(X_TP, j.X_PF);
+    const JointXform<T> J = joint_transform_parts(j, k.coord, m.functions);
+    Xform<T> X_TM;
+    if (J.rotation_constant) {
+      X_TM.R = X_TF.R * J.R_const;
+      X_TM.p = X_TF.R * J.p + X_TF.p;
+    } else {
+      X_TM.R = X_TF.R * J.R;
+      X_TM.p = X_TF.R * J.p + X_TF.p;
+    }
+    const Xform<double>& X_MB = arm.X_MB()[static_cast<std::size_t>(b)];
+    k.X_TB[b] = is_identity(X_MB) ? X_TM : compose(X_TM, X_MB);
   }
 }
 

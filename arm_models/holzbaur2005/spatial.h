@@ -65,6 +65,23 @@ struct M33 {
   M33 transpose() const { M33 r; for (int i = 0; i < 3; ++i) for (int j = 0; j < 3; ++j) r(i, j) = (*this)(j, i); return r; }
 };
 
+// Products with a constant (double) factor, in the same operation order as
+// M33 * M33 (so the values are those of promoting the constant to T).
+template <class T>
+M33<T> operator*(const M33<T>& a, const M33<double>& b) {
+  M33<T> r;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) r(i, j) = a(i, 0) * b(0, j) + a(i, 1) * b(1, j) + a(i, 2) * b(2, j);
+  return r;
+}
+template <class T>
+M33<T> operator*(const M33<double>& a, const M33<T>& b) {
+  M33<T> r;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) r(i, j) = a(i, 0) * b(0, j) + a(i, 1) * b(1, j) + a(i, 2) * b(2, j);
+  return r;
+}
+
 // Rotation by angle theta about the unit axis a (Rodrigues).
 template <class T>
 M33<T> axis_rotation(const V3<double>& a, const T& theta) {
@@ -93,6 +110,15 @@ struct Xform {
   friend Xform operator*(const Xform& a, const Xform& b) { Xform r; r.R = a.R * b.R; r.p = a.R * b.p + a.p; return r; }
   Xform inverse() const { Xform r; r.R = R.transpose(); r.p = -(r.R * p); return r; }
 };
+
+inline bool is_identity(const Xform<double>& x) {
+  for (int i = 0; i < 3; ++i) {
+    if (x.p[i] != 0.0) return false;
+    for (int j = 0; j < 3; ++j)
+      if (x.R(i, j) != (i == j ? 1.0 : 0.0)) return false;
+  }
+  return true;
+}
 
 // X_AB * X_BC with X_BC constant (avoids promoting constants to T).
 template <class T>
