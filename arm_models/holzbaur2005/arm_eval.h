@@ -166,14 +166,17 @@ Xform<double> value_of(const Xform<T>& x) {
 }
 
 // The frames of every wrap object the arm's muscles use, once per posture
-// (shared by all muscles; k from eval_kinematics).
+// for all muscles (k from eval_kinematics): their values here; in T (with
+// derivatives) on first use by a wrap that is taken (wrap_frame_in_T).
 template <class T>
 void eval_wrap_frames(const HolzbaurArm& arm, Kinematics<T>& k) {
   const OsimModel& m = arm.osim();
   const std::size_t nwo = m.wrap_objects.size();
+  k.X_TW_value.resize(nwo);
+  k.X_WT_value.resize(nwo);
   k.X_TW.resize(nwo);
   k.X_WT.resize(nwo);
-  k.X_WT_value.resize(nwo);
+  k.have_T.assign(nwo, 0);
   k.wrap_done.assign(nwo, 0);
   for (int i = 0; i < arm.num_muscles(); ++i) {
     const OsimMuscle& mu = m.muscles[static_cast<std::size_t>(arm.muscle(i).osim_index)];
@@ -182,11 +185,21 @@ void eval_wrap_frames(const HolzbaurArm& arm, Kinematics<T>& k) {
       if (k.wrap_done[w]) continue;
       k.wrap_done[w] = 1;
       const OsimWrapObject& wo = m.wrap_objects[w];
-      k.X_TW[w] = compose(k.X_TB[static_cast<std::size_t>(wo.body)], wo.X_BW);
-      k.X_WT[w] = k.X_TW[w].inverse();
-      k.X_WT_value[w] = value_of(k.X_WT[w]);
+      // the values of compose(X_TB, X_BW) and its inverse in T (same operations)
+      k.X_TW_value[w] = compose(value_of(k.X_TB[static_cast<std::size_t>(wo.body)]), wo.X_BW);
+      k.X_WT_value[w] = k.X_TW_value[w].inverse();
     }
   }
+}
+
+// X_TW and X_WT of wrap object w in T, computed once per posture.
+template <class T>
+void wrap_frame_in_T(const HolzbaurArm& arm, const Kinematics<T>& k, std::size_t w) {
+  if (k.have_T[w]) return;
+  const OsimWrapObject& wo = arm.osim().wrap_objects[w];
+  k.X_TW[w] = compose(k.X_TB[static_cast<std::size_t>(wo.body)], wo.X_BW);
+  k.X_WT[w] = k.X_TW[w].inverse();
+  k.have_T[w] = 1;
 }
 
 // Muscle-tendon length with OpenSim's GeometryPath semantics
@@ -235,21 +248,8 @@ T muscle_length(const HolzbaurArm& arm, int muscle, const Kinematics<T>& k, unsi
     for (int i = 0; i < nw; ++i) order[static_cast<std::size_t>(i)] = i;
     std::array<WrapCode, 32> result;
     result.fill(WrapCode::NoWrap);
-    // Wrap frames: shared ones from eval_wrap_frames, else composed here.
-    const bool shared = !k.X_TW.empty();
-    std::vector<Xform<T>> X_TWs, X_WTs;
-    std::vector<Xform<double>> X_WTv;
-    if (!shared) {
-      X_TWs.resize(static_cast<std::size_t>(nw));
-      X_WTs.resize(static_cast<std::size_t>(nw));
-      X_WTv.resize(static_cast<std::size_t>(nw));
-      for (int i = 0; i < nw; ++i) {
-        const OsimWrapObject& wo = m.wrap_objects[static_cast<std::size_t>(mu.wraps[static_cast<std::size_t>(i)].wrap_object)];
-        X_TWs[i] = compose(k.X_TB[static_cast<std::size_t>(wo.body)], wo.X_BW);
-        X_WTs[i] = X_TWs[i].inverse();
-        X_WTv[i] = value_of(X_WTs[i]);
-      }
-    }
+    if (k.X_WT_value.size() != m.wrap_objects.size())
+      throw std::logic_error("holzbaur2005: muscle_length needs eval_wrap_frames first");
     const int max_iter = nw < 2 ? 1 : 8;
     double last_length = 1e300;
     for (int kk = 0; kk < max_iter; ++kk) {
@@ -276,9 +276,8 @@ T muscle_length(const HolzbaurArm& arm, int muscle, const Kinematics<T>& k, unsi
         }
         if (start < 0 || end < 0) break;
         const std::size_t wf = static_cast<std::size_t>(pw.wrap_object);
-        const Xform<T>& X_TW = shared ? k.X_TW[wf] : X_TWs[static_cast<std::size_t>(wi)];
-        const Xform<T>& X_WT = shared ? k.X_WT[wf] : X_WTs[static_cast<std::size_t>(wi)];
-        const Xform<double>& X_WT_value = shared ? k.X_WT_value[wf] : X_WTv[static_cast<std::size_t>(wi)];
+        const Xform<double>& X_WT_value = k.X_WT_value[wf];
+        const Xform<double>& X_TW_value = k.X_TW_value[wf];
         bool found = false;
         int best_at = -1;
         WrapHit<T> best;
@@ -286,7 +285,6 @@ T muscle_length(const HolzbaurArm& arm, int muscle, const Kinematics<T>& k, unsi
         WrapBranch branch, best_branch;
         double min_change = 1e300;
         // The candidates on values; derivatives (T) only for the one taken.
-        const Xform<double> X_TW_value = value_of(X_TW);
         for (int p1 = start; p1 < end; ++p1) {
           const int p2 = p1 + 1;
           const PathNode<T>& a = path[static_cast<std::size_t>(p1)];
@@ -306,6 +304,9 @@ T muscle_length(const HolzbaurArm& arm, int muscle, const Kinematics<T>& k, unsi
         if (found) {
           const PathNode<T>& a = path[static_cast<std::size_t>(best_at)];
           const PathNode<T>& b = path[static_cast<std::size_t>(best_at + 1)];
+          wrap_frame_in_T(arm, k, wf);
+          const Xform<T>& X_TW = k.X_TW[wf];
+          const Xform<T>& X_WT = k.X_WT[wf];
           best = wrap_in_frame(wo, X_WT * a.p_T, X_WT * b.p_T, prev, memory ? &best_branch : nullptr);
           best.r1 = X_TW * best.r1;
           best.r2 = X_TW * best.r2;

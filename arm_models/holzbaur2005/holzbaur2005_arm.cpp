@@ -305,6 +305,7 @@ void HolzbaurMusclePath::compute(const Eigen::VectorXd& q, double& length_m, dou
   holz::seed(q.data(), qd);
   holz::Kinematics<holz::D1> k;
   holz::eval_kinematics(*arm_, qd, k);
+  holz::eval_wrap_frames(*arm_, k);
   const holz::D1 L = holz::muscle_length(*arm_, muscle_, k);
   length_m = L.v;
   for (int j = 0; j < kHolzbaurDofs; ++j) r[j] = -L.d[j];

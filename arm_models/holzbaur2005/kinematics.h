@@ -26,10 +26,12 @@ template <class T>
 struct Kinematics {
   std::vector<T> coord;            // every file coordinate
   std::vector<Xform<T>> X_TB;      // pose of every evaluated body in the thorax (= ground)
-  // Wrap-object frames, per wrap object of the file (eval_wrap_frames; empty:
-  // muscle_length composes them itself): X_TW, its inverse X_WT and X_WT's value.
-  std::vector<Xform<T>> X_TW, X_WT;
-  std::vector<Xform<double>> X_WT_value;
+  // Wrap-object frames, per wrap object of the file (eval_wrap_frames):
+  // X_TW and its inverse X_WT, as values, and in T for the wraps taken
+  // (filled on first use, have_T).
+  std::vector<Xform<double>> X_TW_value, X_WT_value;
+  mutable std::vector<Xform<T>> X_TW, X_WT;
+  mutable std::vector<char> have_T;
   std::vector<char> wrap_done;     // scratch of eval_wrap_frames
   // Scratch of muscle_length (one muscle at a time): the current path and
   // the active path points.
