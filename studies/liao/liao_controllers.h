@@ -35,9 +35,6 @@ struct LiaoControllerSettings {
   // study's proposed.q2_window_deg sets them around the baseline's q2
   double q2_lower_rad = NAN, q2_upper_rad = NAN;
   Eigen::VectorXd x0_alpha;        // optional initial activations (else initial_alpha)
-  // the evaluation path before issue 26 (for bench/liao): d lambda_max / dx
-  // by central differences of K, every callback re-evaluates its parameters
-  bool before_issue26 = false;
   IpoptSettings ipopt;
 };
 
