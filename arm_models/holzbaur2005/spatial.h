@@ -5,6 +5,7 @@
 // B in A; X_AB = (R_AB, p_AB), so p_AQ = X_AB * p_BQ.
 #include <array>
 #include <cmath>
+#include <type_traits>
 
 #include "arm_models/holzbaur2005/dual.h"
 
@@ -65,18 +66,12 @@ struct M33 {
   M33 transpose() const { M33 r; for (int i = 0; i < 3; ++i) for (int j = 0; j < 3; ++j) r(i, j) = (*this)(j, i); return r; }
 };
 
-// Products with a constant (double) factor, in the same operation order as
-// M33 * M33 (so the values are those of promoting the constant to T).
-template <class T>
-M33<T> operator*(const M33<T>& a, const M33<double>& b) {
-  M33<T> r;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) r(i, j) = a(i, 0) * b(0, j) + a(i, 1) * b(1, j) + a(i, 2) * b(2, j);
-  return r;
-}
-template <class T>
-M33<T> operator*(const M33<double>& a, const M33<T>& b) {
-  M33<T> r;
+// Product of a matrix in T and a constant (double) one, either way round, in
+// the same operation order as M33 * M33 (so the values are those of promoting
+// the constant to T).
+template <class A, class B, std::enable_if_t<!std::is_same<A, B>::value, int> = 0>
+M33<std::conditional_t<std::is_same<A, double>::value, B, A>> operator*(const M33<A>& a, const M33<B>& b) {
+  M33<std::conditional_t<std::is_same<A, double>::value, B, A>> r;
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) r(i, j) = a(i, 0) * b(0, j) + a(i, 1) * b(1, j) + a(i, 2) * b(2, j);
   return r;

@@ -142,6 +142,43 @@ TEST_CASE("holzbaur2005_kinematics_match_opensim_body_origins", "[holzbaur2005][
 
 // The comparison with OpenSim's tables is in test_opensim_reference.cpp.
 
+// Issue 26: an evaluation reuses the kinematics scratch of HolzbaurData
+// (coordinates, body poses, wrap frames, the derivative frames filled on
+// first use, the path vectors). Whatever was evaluated before, the results at
+// a posture must be those of a fresh data object, bit for bit, and the
+// per-muscle path of the engine must give the same rows.
+TEST_CASE("holzbaur2005_reused_scratch_gives_the_results_of_fresh_data", "[holzbaur2005][derivatives]") {
+  const auto arm = arm16();
+  auto reused = fesarm::make_holzbaur_data(*arm);
+  int k = 0;
+  for (const Eigen::VectorXd& q : postures(24, 11)) {
+    auto fresh = fesarm::make_holzbaur_data(*arm);
+    fesarm::compute_muscle_geometry_and_gravity(*arm, fresh, q);
+    const Eigen::VectorXd L_fresh = fesarm::muscle_lengths_m(*arm, fresh, q);
+    // the reused object: other postures and other entry points in between
+    if (k % 3 == 1) fesarm::muscle_lengths_m(*arm, reused, q + Eigen::VectorXd::Constant(5, 0.05));
+    fesarm::compute_muscle_geometry_and_gravity(*arm, reused, q);
+    CHECK(reused.length_m == fresh.length_m);
+    CHECK(reused.moment_arm_m == fresh.moment_arm_m);
+    CHECK(reused.gravity_torque_Nm == fresh.gravity_torque_Nm);
+    CHECK(reused.wraps_engaged == fresh.wraps_engaged);
+    CHECK(fesarm::muscle_lengths_m(*arm, reused, q) == L_fresh);
+    for (int i = 0; i < arm->num_muscles(); ++i) {
+      double L = 0, r[5];
+      fesarm::HolzbaurMusclePath(arm, i).compute(q, L, r);
+      CHECK(L == fresh.length_m[i]);
+      for (int j = 0; j < 5; ++j) CHECK(r[j] == fresh.moment_arm_m(i, j));
+    }
+    if (k % 8 == 0) {
+      const auto dR_fresh = fesarm::moment_arm_derivatives(*arm, fresh, q);
+      fesarm::compute_muscle_geometry(*arm, reused, q - Eigen::VectorXd::Constant(5, 0.03));
+      const auto dR = fesarm::moment_arm_derivatives(*arm, reused, q);
+      for (int j = 0; j < 5; ++j) CHECK(dR[static_cast<std::size_t>(j)] == dR_fresh[static_cast<std::size_t>(j)]);
+    }
+    ++k;
+  }
+}
+
 TEST_CASE("holzbaur2005_moment_arms_equal_minus_dL_dq", "[holzbaur2005][derivatives]") {
   const auto arm = arm16();
   auto data = fesarm::make_holzbaur_data(*arm);
