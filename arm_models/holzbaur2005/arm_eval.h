@@ -2,10 +2,13 @@
 // Templated evaluation of the arm's kinematics and muscle paths (scalar T =
 // double, Dual<double, 5> for first derivatives, Dual<Dual<double,5>,5> for
 // second derivatives). Internal to the holzbaur2005 library.
+#include <array>
+#include <stdexcept>
 #include <type_traits>
 #include <vector>
 
 #include "arm_models/holzbaur2005/holzbaur2005_arm.h"
+#include "arm_models/holzbaur2005/kinematics.h"
 #include "arm_models/holzbaur2005/wrap_geometry.h"
 
 namespace fesarm {
@@ -13,12 +16,6 @@ namespace holz {
 
 using D1 = Dual<double, kHolzbaurDofs>;
 using D2 = Dual<D1, kHolzbaurDofs>;
-
-template <class T>
-struct Kinematics {
-  std::vector<T> coord;            // every file coordinate
-  std::vector<Xform<T>> X_TB;      // pose of every evaluated body in the thorax (= ground)
-};
 
 // Seed q as variables (Dual) or plain values.
 inline void seed(const double* q, double* out) { for (int i = 0; i < kHolzbaurDofs; ++i) out[i] = q[i]; }
@@ -30,26 +27,51 @@ inline void seed(const double* q, D2* out) {
   }
 }
 
-// X_FM of a CustomJoint: R = R(a1,t1) R(a2,t2) R(a3,t3), p = sum t_k a_k.
+// X_FM of a CustomJoint, R = R(a1,t1) R(a2,t2) R(a3,t3), p = sum t_k a_k,
+// in parts: the rotation axes whose value does not depend on q (a constant
+// function of no coordinate) are multiplied in double, so that a joint whose
+// rotation is constant (the moving path-point bodies) carries no derivative
+// work in R (rotation_constant: R = R_const; else R in T).
 template <class T>
-Xform<T> joint_transform(const OsimJoint& j, const std::vector<T>& coord, const std::vector<OsimFunction>& fns) {
-  Xform<T> X;
+struct JointXform {
+  bool rotation_constant = true;
+  M33<double> R_const = M33<double>::identity();
+  M33<T> R = M33<T>::identity();
+  V3<T> p;
+};
+
+template <class T>
+JointXform<T> joint_transform_parts(const OsimJoint& j, const std::vector<T>& coord,
+                                    const std::vector<OsimFunction>& fns) {
+  JointXform<T> X;
   if (j.type != "CustomJoint") return X;
   bool first = true;
   for (int k = 0; k < 6; ++k) {
     const OsimTransformAxis& a = j.axes[k];
+    const bool constant = a.function >= 0 && a.coordinate < 0;
     T t;
+    double t_const = 0.0;
     if (a.function >= 0) {
       const OsimFunction& f = fns[static_cast<std::size_t>(a.function)];
       if (f.kind == OsimFunction::Kind::Constant && f.constant == 0.0) continue;  // no motion on this axis
-      t = a.coordinate >= 0 ? f(coord[static_cast<std::size_t>(a.coordinate)]) : f(T(0.0));
+      if (constant) t_const = f(0.0);
+      else t = f(coord[static_cast<std::size_t>(a.coordinate)]);
     } else {
       t = coord[static_cast<std::size_t>(a.coordinate)];  // identity of the coordinate
     }
     if (k < 3) {
-      if (first) { X.R = axis_rotation(a.axis, t); first = false; }
-      else X.R = X.R * axis_rotation(a.axis, t);
+      if (constant) {
+        if (X.rotation_constant) X.R_const = first ? axis_rotation(a.axis, t_const) : X.R_const * axis_rotation(a.axis, t_const);
+        else X.R = X.R * axis_rotation(a.axis, t_const);
+      } else if (X.rotation_constant) {
+        X.R = first ? axis_rotation(a.axis, t) : X.R_const * axis_rotation(a.axis, t);
+        X.rotation_constant = false;
+      } else {
+        X.R = X.R * axis_rotation(a.axis, t);
+      }
+      first = false;
     } else {
+      if (constant) t = T(t_const);
       for (int i = 0; i < 3; ++i) X.p[i] = X.p[i] + t * a.axis[i];
     }
   }
@@ -72,25 +94,26 @@ void eval_kinematics(const HolzbaurArm& arm, const T* q, Kinematics<T>& k, bool 
   k.X_TB[0] = Xform<T>();
   for (int b : arm.body_order(full)) {
     const OsimJoint& j = m.bodies[static_cast<std::size_t>(b)].joint;
+    const Xform<T>& X_TP = k.X_TB[static_cast<std::size_t>(j.parent)];
     if (arm.constant_joint(b)) {
-      k.X_TB[b] = compose(k.X_TB[static_cast<std::size_t>(j.parent)], arm.constant_X_PB(b));
+      k.X_TB[b] = compose(X_TP, arm.constant_X_PB(b));
       continue;
     }
-    const Xform<T> X_TF = compose(k.X_TB[static_cast<std::size_t>(j.parent)], j.X_PF);
-    k.X_TB[b] = compose(X_TF * joint_transform(j, k.coord, m.functions), arm.X_MB()[static_cast<std::size_t>(b)]);
+    // X_TB = X_TP X_PF X_FM X_MB; the identity factors (most X_PF, every X_MB of the file) skipped
+    const Xform<T> X_TF = is_identity(j.X_PF) ? X_TP : compose(X_TP, j.X_PF);
+    const JointXform<T> J = joint_transform_parts(j, k.coord, m.functions);
+    Xform<T> X_TM;
+    if (J.rotation_constant) {
+      X_TM.R = X_TF.R * J.R_const;
+      X_TM.p = X_TF.R * J.p + X_TF.p;
+    } else {
+      X_TM.R = X_TF.R * J.R;
+      X_TM.p = X_TF.R * J.p + X_TF.p;
+    }
+    const Xform<double>& X_MB = arm.X_MB()[static_cast<std::size_t>(b)];
+    k.X_TB[b] = is_identity(X_MB) ? X_TM : compose(X_TM, X_MB);
   }
 }
-
-// One point of the current path: a (fixed/conditional/moving) path point, or a
-// wrap tangent point (wrap = index of the PathWrap, second = r2).
-template <class T>
-struct PathNode {
-  V3<T> p_T;          // in the thorax frame
-  int wrap = -1;
-  bool second = false;
-  T arc = T(0.0);     // r2 nodes: surface length from r1
-  int point = -1;     // index into the muscle's points (path points only)
-};
 
 template <class T>
 T segment_length(const std::vector<PathNode<T>>& path) {
@@ -142,23 +165,41 @@ Xform<double> value_of(const Xform<T>& x) {
   return r;
 }
 
-// Wrap of the segment a-b (thorax frame). The decision (wrap or not) is made
-// on values first, so that segments that do not wrap cost no derivative work.
+// The frames of every wrap object the arm's muscles use, once per posture
+// for all muscles (k from eval_kinematics): their values here; in T (with
+// derivatives) on first use by a wrap that is taken (wrap_frame_in_T).
 template <class T>
-WrapHit<T> wrap_segment(const OsimWrapObject& wo, const Xform<T>& X_TW, const Xform<T>& X_WT,
-                        const Xform<double>& X_WT_value, const V3<T>& a_T, const V3<T>& b_T,
-                        const WrapBranch* prev = nullptr, WrapBranch* chosen = nullptr) {
-  WrapHit<T> h;
-  if (!std::is_same<T, double>::value) {
-    const WrapHit<double> hv = wrap_in_frame(wo, X_WT_value * value_of(a_T), X_WT_value * value_of(b_T), prev);
-    if (hv.code != WrapCode::Wrapped && hv.code != WrapCode::Mandatory) { h.code = hv.code; return h; }
+void eval_wrap_frames(const HolzbaurArm& arm, Kinematics<T>& k) {
+  const OsimModel& m = arm.osim();
+  const std::size_t nwo = m.wrap_objects.size();
+  k.X_TW_value.resize(nwo);
+  k.X_WT_value.resize(nwo);
+  k.X_TW.resize(nwo);
+  k.X_WT.resize(nwo);
+  k.have_T.assign(nwo, 0);
+  k.wrap_done.assign(nwo, 0);
+  for (int i = 0; i < arm.num_muscles(); ++i) {
+    const OsimMuscle& mu = m.muscles[static_cast<std::size_t>(arm.muscle(i).osim_index)];
+    for (const OsimPathWrap& pw : mu.wraps) {
+      const std::size_t w = static_cast<std::size_t>(pw.wrap_object);
+      if (k.wrap_done[w]) continue;
+      k.wrap_done[w] = 1;
+      const OsimWrapObject& wo = m.wrap_objects[w];
+      // the values of compose(X_TB, X_BW) and its inverse in T (same operations)
+      k.X_TW_value[w] = compose(value_of(k.X_TB[static_cast<std::size_t>(wo.body)]), wo.X_BW);
+      k.X_WT_value[w] = k.X_TW_value[w].inverse();
+    }
   }
-  h = wrap_in_frame(wo, X_WT * a_T, X_WT * b_T, prev, chosen);
-  if (h.code == WrapCode::Wrapped || h.code == WrapCode::Mandatory) {
-    h.r1 = X_TW * h.r1;
-    h.r2 = X_TW * h.r2;
-  }
-  return h;
+}
+
+// X_TW and X_WT of wrap object w in T, computed once per posture.
+template <class T>
+void wrap_frame_in_T(const HolzbaurArm& arm, const Kinematics<T>& k, std::size_t w) {
+  if (k.have_T[w]) return;
+  const OsimWrapObject& wo = arm.osim().wrap_objects[w];
+  k.X_TW[w] = compose(k.X_TB[static_cast<std::size_t>(wo.body)], wo.X_BW);
+  k.X_WT[w] = k.X_TW[w].inverse();
+  k.have_T[w] = 1;
 }
 
 // Muscle-tendon length with OpenSim's GeometryPath semantics
@@ -178,8 +219,10 @@ T muscle_length(const HolzbaurArm& arm, int muscle, const Kinematics<T>& k, unsi
   const OsimModel& m = arm.osim();
   const OsimMuscle& mu = m.muscles[static_cast<std::size_t>(arm.muscle(muscle).osim_index)];
   const int np = static_cast<int>(mu.points.size());
-  std::vector<char> active(static_cast<std::size_t>(np), 1);
-  std::vector<PathNode<T>> path;
+  std::vector<char>& active = k.active;  // scratch of k: no allocation once sized
+  active.assign(static_cast<std::size_t>(np), 1);
+  std::vector<PathNode<T>>& path = k.path;
+  path.clear();
   path.reserve(static_cast<std::size_t>(np) + 2 * mu.wraps.size());
   for (int i = 0; i < np; ++i) {
     const OsimPathPoint& pp = mu.points[static_cast<std::size_t>(i)];
@@ -200,17 +243,13 @@ T muscle_length(const HolzbaurArm& arm, int muscle, const Kinematics<T>& k, unsi
     taken.assign(static_cast<std::size_t>(nw), WrapBranch{});
   }
   if (nw > 0) {
-    std::vector<int> order(static_cast<std::size_t>(nw));
-    for (int i = 0; i < nw; ++i) order[i] = i;
-    std::vector<WrapCode> result(static_cast<std::size_t>(nw), WrapCode::NoWrap);
-    std::vector<Xform<T>> X_TWs(static_cast<std::size_t>(nw)), X_WTs(static_cast<std::size_t>(nw));
-    std::vector<Xform<double>> X_WTv(static_cast<std::size_t>(nw));
-    for (int i = 0; i < nw; ++i) {
-      const OsimWrapObject& wo = m.wrap_objects[static_cast<std::size_t>(mu.wraps[static_cast<std::size_t>(i)].wrap_object)];
-      X_TWs[i] = compose(k.X_TB[static_cast<std::size_t>(wo.body)], wo.X_BW);
-      X_WTs[i] = X_TWs[i].inverse();
-      X_WTv[i] = value_of(X_WTs[i]);
-    }
+    if (nw > 32) throw std::invalid_argument("holzbaur2005: more than 32 path wraps on one muscle");
+    std::array<int, 32> order;
+    for (int i = 0; i < nw; ++i) order[static_cast<std::size_t>(i)] = i;
+    std::array<WrapCode, 32> result;
+    result.fill(WrapCode::NoWrap);
+    if (k.X_WT_value.size() != m.wrap_objects.size())
+      throw std::logic_error("holzbaur2005: muscle_length needs eval_wrap_frames first");
     const int max_iter = nw < 2 ? 1 : 8;
     double last_length = 1e300;
     for (int kk = 0; kk < max_iter; ++kk) {
@@ -236,31 +275,41 @@ T muscle_length(const HolzbaurArm& arm, int muscle, const Kinematics<T>& k, unsi
           if (path[j].point == jr) end = static_cast<int>(j);
         }
         if (start < 0 || end < 0) break;
-        const Xform<T>& X_TW = X_TWs[static_cast<std::size_t>(wi)];
-        const Xform<T>& X_WT = X_WTs[static_cast<std::size_t>(wi)];
-        const Xform<double>& X_WT_value = X_WTv[static_cast<std::size_t>(wi)];
+        const std::size_t wf = static_cast<std::size_t>(pw.wrap_object);
+        const Xform<double>& X_WT_value = k.X_WT_value[wf];
+        const Xform<double>& X_TW_value = k.X_TW_value[wf];
         bool found = false;
         int best_at = -1;
         WrapHit<T> best;
         const WrapBranch* prev = memory ? &(*memory)[static_cast<std::size_t>(wi)] : nullptr;
         WrapBranch branch, best_branch;
         double min_change = 1e300;
+        // The candidates on values; derivatives (T) only for the one taken.
         for (int p1 = start; p1 < end; ++p1) {
           const int p2 = p1 + 1;
           const PathNode<T>& a = path[static_cast<std::size_t>(p1)];
           const PathNode<T>& b = path[static_cast<std::size_t>(p2)];
           if (a.wrap >= 0 && b.wrap >= 0 && a.wrap == b.wrap) continue;
           branch = WrapBranch{};
-          WrapHit<T> h = wrap_segment(wo, X_TW, X_WT, X_WT_value, a.p_T, b.p_T, prev, memory ? &branch : nullptr);
+          const V3<double> av = value_of(a.p_T), bv = value_of(b.p_T);
+          const WrapHit<double> h =
+              wrap_in_frame(wo, X_WT_value * av, X_WT_value * bv, prev, memory ? &branch : nullptr);
           result[oi] = h.code;
-          if (h.code == WrapCode::Mandatory) { best = h; best_at = p1; best_branch = branch; found = true; break; }
+          if (h.code == WrapCode::Mandatory) { best_at = p1; best_branch = branch; found = true; break; }
           if (h.code == WrapCode::Wrapped) {
-            const V3<double> av = value_of(a.p_T), bv = value_of(b.p_T);
-            const double change = norm(value_of(h.r1) - av) + value_of(h.arc_m) + norm(bv - value_of(h.r2)) - norm(bv - av);
-            if (change < min_change) { min_change = change; best = h; best_at = p1; best_branch = branch; found = true; }
+            const double change = norm(X_TW_value * h.r1 - av) + h.arc_m + norm(bv - X_TW_value * h.r2) - norm(bv - av);
+            if (change < min_change) { min_change = change; best_at = p1; best_branch = branch; found = true; }
           }
         }
         if (found) {
+          const PathNode<T>& a = path[static_cast<std::size_t>(best_at)];
+          const PathNode<T>& b = path[static_cast<std::size_t>(best_at + 1)];
+          wrap_frame_in_T(arm, k, wf);
+          const Xform<T>& X_TW = k.X_TW[wf];
+          const Xform<T>& X_WT = k.X_WT[wf];
+          best = wrap_in_frame(wo, X_WT * a.p_T, X_WT * b.p_T, prev, memory ? &best_branch : nullptr);
+          best.r1 = X_TW * best.r1;
+          best.r2 = X_TW * best.r2;
           PathNode<T> n1, n2;
           n1.p_T = best.r1; n1.wrap = wi;
           n2.p_T = best.r2; n2.wrap = wi; n2.second = true; n2.arc = best.arc_m;
@@ -286,7 +335,7 @@ T muscle_length(const HolzbaurArm& arm, int muscle, const Kinematics<T>& k, unsi
     for (int i = 0; i < nw; ++i)
       (*memory)[static_cast<std::size_t>(i)] = (in_path & (1u << i)) ? taken[static_cast<std::size_t>(i)] : WrapBranch{};
   const T L = segment_length(path);
-  if (path_out) *path_out = std::move(path);
+  if (path_out) *path_out = path;
   return L;
 }
 
