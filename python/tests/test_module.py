@@ -20,11 +20,17 @@ def test_the_gil_is_released_during_cpp_computations():
     import time
 
     f = fesarm.JagodnikCost(set=["study.threads=1"])
+    calls = 4  # 4 x 12 movements: long enough however fast the engine gets
+
+    def evaluate():
+        for _ in range(calls):
+            f([1.0, 0.2])
+
     t0 = time.perf_counter()
-    f([1.0, 0.2])  # 12 movements in C++, alone
+    evaluate()  # in C++, alone
     direct_s = time.perf_counter() - t0
     done = threading.Event()
-    t = threading.Thread(target=lambda: (f([1.0, 0.2]), done.set()))
+    t = threading.Thread(target=lambda: (evaluate(), done.set()))
     last = time.perf_counter()
     t.start()
     max_gap = 0.0
@@ -32,8 +38,9 @@ def test_the_gil_is_released_during_cpp_computations():
         now = time.perf_counter()
         max_gap, last = max(max_gap, now - last), now
     t.join()
-    # With the GIL held through the C++ call, this loop would stall for about
-    # direct_s; released, its gaps stay near Python's 5-ms switch interval, so
-    # the call must be long enough for 0.3 direct_s to tell the two apart.
-    assert direct_s > 0.03, direct_s
-    assert max_gap < 0.3 * direct_s, (max_gap, direct_s)
+    # With the GIL held through a C++ call, this loop would stall for about
+    # direct_s / calls; released, its gaps stay near Python's 5-ms switch
+    # interval, so the calls must be long enough for half a call to
+    # tell the two apart.
+    assert direct_s / calls > 0.02, direct_s
+    assert max_gap < 0.5 * direct_s / calls, (max_gap, direct_s)
