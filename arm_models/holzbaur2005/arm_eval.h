@@ -121,8 +121,7 @@ WrapHit<T> wrap_in_frame(const OsimWrapObject& wo, const V3<T>& p1, const V3<T>&
                          WrapBranch* chosen = nullptr) {
   switch (wo.type) {
     case OsimWrapObject::Type::Sphere:
-      return wrap_ellipsoid(p1, p2, V3<double>(wo.radius_m, wo.radius_m, wo.radius_m), wo.wrap_axis, wo.wrap_sign, true,
-                            prev, chosen);
+      return wrap_sphere(p1, p2, wo.radius_m, wo.wrap_axis, wo.wrap_sign);
     case OsimWrapObject::Type::Ellipsoid:
       return wrap_ellipsoid_plane(p1, p2, wo.dimensions_m, wo.wrap_axis, wo.wrap_sign, prev, chosen);
     case OsimWrapObject::Type::Cylinder:

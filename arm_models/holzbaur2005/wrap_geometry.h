@@ -144,6 +144,89 @@ WrapHit<T> wrap_ellipsoid(const V3<T>& p1, const V3<T>& p2, const V3<double>& s,
   return h;
 }
 
+// Sphere of radius R at the origin with OpenSim's rules (WrapSphere::wrapLine,
+// opensim-core commit 028e9df; in fesarm's words, docs/holzbaur2005.md
+// "Sphere"): only a segment that cuts the sphere wraps (also when
+// constrained). The path lies in the plane through p1, p2 and the centre;
+// from each end point two tangent points r_a, r_b. Unconstrained, or with both
+// ends on the active side: the pair closest together (the short way round).
+// Otherwise (an end on the inactive side): of each end's two tangent points
+// the one facing most along -(p1 + p2) (the far side of the sphere seen from
+// the two ends); if the path then enters the sphere against the active
+// direction ((r1 - p1) + (r2 - p2) has a negative component along it) both are
+// exchanged for the other two; and if the tangent points' outward directions
+// oppose that entry direction ((r1 + r2) . ((r1 - p1) + (r2 - p2)) < 0) OpenSim
+// takes the "far side" and signs the arc negative: the surface length is
+// -R (2 pi - angle(r1, r2)), so the path is then shorter than the straight
+// line (OpenSim's arithmetic, reproduced; see docs). The two tangent points
+// are chosen independently, so the path need not be tangent-continuous.
+// Returns "mandatory" when an end lies on the active side, else "wrapped".
+template <class T>
+WrapHit<T> wrap_sphere(const V3<T>& p1, const V3<T>& p2, double R, int wrap_axis, int wrap_sign) {
+  using std::acos; using std::asin; using std::sqrt; using std::cos; using std::sin;
+  WrapHit<T> h;
+  const T n1 = norm(p1), n2 = norm(p2);
+  if (value_of(n1) < R || value_of(n2) < R) { h.code = WrapCode::InsideRadius; return h; }
+  const V3<T> d = p2 - p1;
+  const double A = value_of(dot(d, d)), B = 2.0 * value_of(dot(p1, d)), C = value_of(dot(p1, p1)) - R * R;
+  const double disc = B * B - 4.0 * A * C;
+  if (!(disc > 0.0)) return h;
+  const double t1 = (-B - std::sqrt(disc)) / (2.0 * A), t2 = (-B + std::sqrt(disc)) / (2.0 * A);
+  if (!(t1 > 0.0 && t1 < 1.0 && t2 > 0.0 && t2 < 1.0)) return h;
+  const V3<T> hp = cross(normalized(p1 - p2), normalized(p2));
+  if (value_of(norm(hp)) < 1e-5) return wrap_ellipsoid(p1, p2, V3<double>(R, R, R), wrap_axis, wrap_sign, true);
+  const V3<T> n = normalized(hp);
+  auto tangents = [&](const V3<T>& p, const T& rho, V3<T>& ra, V3<T>& rb) {
+    const V3<T> y = (T(-1.0) / rho) * p;  // towards the centre
+    const V3<T> z = cross(n, y);
+    const T a = asin(R / rho);
+    const T L = rho * cos(a);
+    ra = p + L * (cos(a) * y + sin(a) * z);
+    rb = p + L * (cos(a) * y - sin(a) * z);
+  };
+  V3<T> r1a, r1b, r2a, r2b;
+  tangents(p1, n1, r1a, r1b);
+  tangents(p2, n2, r2a, r2b);
+  const V3<double> u1a = normalized(value_of(r1a)), u1b = normalized(value_of(r1b));
+  const V3<double> u2a = normalized(value_of(r2a)), u2b = normalized(value_of(r2b));
+  // The pair closest together.
+  const double j1 = dot(u1a, u2a), j2 = dot(u1a, u2b), j3 = dot(u1b, u2a), j4 = dot(u1b, u2b);
+  bool first_a, second_a;
+  if (j1 > j2 && j1 > j3 && j1 > j4) { first_a = true; second_a = true; }
+  else if (j2 > j3 && j2 > j4) { first_a = true; second_a = false; }
+  else if (j3 > j4) { first_a = false; second_a = true; }
+  else { first_a = false; second_a = false; }
+  bool far_side = false;
+  WrapCode code = WrapCode::Wrapped;
+  if (wrap_sign != 0) {
+    const int s1 = dsign(value_of(p1[wrap_axis])), s2 = dsign(value_of(p2[wrap_axis]));
+    if (s1 == wrap_sign || s2 == wrap_sign) code = WrapCode::Mandatory;  // the segment cuts the sphere
+    if (s1 != wrap_sign || s2 != wrap_sign) {
+      const V3<double> toward = normalized(-1.0 * value_of(p1 + p2));
+      first_a = dot(u1a, toward) > dot(u1b, toward);
+      second_a = dot(u2a, toward) > dot(u2b, toward);
+      auto entry = [&](bool fa, bool sa) {
+        return (value_of(fa ? r1a : r1b) - value_of(p1)) + (value_of(sa ? r2a : r2b) - value_of(p2));
+      };
+      if (entry(first_a, second_a)[wrap_axis] * wrap_sign < 0.0) {
+        first_a = !first_a;
+        second_a = !second_a;
+      }
+      const V3<double> out = value_of(first_a ? r1a : r1b) + value_of(second_a ? r2a : r2b);
+      far_side = dot(out, entry(first_a, second_a)) < 0.0;
+    }
+  }
+  h.r1 = first_a ? r1a : r1b;
+  h.r2 = second_a ? r2a : r2b;
+  T c = dot(h.r1, h.r2) * (1.0 / (R * R));
+  if (value_of(c) > 1.0) c = T(1.0);
+  if (value_of(c) < -1.0) c = T(-1.0);
+  const T angle = acos(c);
+  h.arc_m = far_side ? T(0.0) - R * (2.0 * M_PI - angle) : R * angle;
+  h.code = code;
+  return h;
+}
+
 namespace detail {
 // The path of p1-p2 (scaled: u1, u2 outside the unit sphere) over the
 // ellipsoid of semi-axes s, in the plane through u1, u2 and the surface point
@@ -193,63 +276,189 @@ WrapHit<T> wrap_over_plane(const V3<T>& u1, const V3<T>& u2, const V3<T>& cu, co
   return h;
 }
 
-// Where the ray from m (inside the unit sphere) in the direction
-// cos(psi) a + sin(psi) b leaves the unit sphere.
-inline V3<double> apex_value(const V3<double>& m, const V3<double>& a, const V3<double>& b, double psi) {
-  const V3<double> e = std::cos(psi) * a + std::sin(psi) * b;
-  const double me = dot(m, e);
-  return m + (std::sqrt(me * me - dot(m, m) + 1.0) - me) * e;
+}  // namespace detail
+
+namespace detail {
+// Closest point of the ellipsoid surface sum (c_i / s_i)^2 = 1 to a point x
+// inside or outside it: c_i = x_i s_i^2 / (s_i^2 + t) with t the root of
+// g(t) = sum (s_i x_i / (s_i^2 + t))^2 - 1 on (-s_min^2, inf), where g is
+// decreasing (one root; t > 0 outside, t < 0 inside). keep >= 0 solves the
+// planar case instead: c_keep = x_keep, the other two on the ellipse section
+// x_keep = const. Newton in double to convergence, then two Newton steps in T
+// (implicit function theorem: first and second derivatives of t exact).
+template <class T>
+V3<T> closest_on_ellipsoid(const V3<T>& x, const V3<double>& s, int keep = -1) {
+  const V3<double> xv = value_of(x);
+  double smin2 = 1e300, rhs = 1.0;
+  for (int i = 0; i < 3; ++i) {
+    if (i == keep) { rhs -= (xv[i] / s[i]) * (xv[i] / s[i]); continue; }
+    smin2 = std::min(smin2, s[i] * s[i]);
+  }
+  auto g_value = [&](double t, double& dg) {
+    double g = -rhs;
+    dg = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      if (i == keep) continue;
+      const double den = s[i] * s[i] + t;
+      const double q = s[i] * xv[i] / den;
+      g += q * q;
+      dg -= 2.0 * q * q / den;
+    }
+    return g;
+  };
+  double t = 0.0;
+  for (int it = 0; it < 100; ++it) {
+    double dg = 0.0;
+    const double g = g_value(t, dg);
+    if (!(dg < 0.0)) break;
+    double next = t - g / dg;
+    if (next <= -smin2) next = 0.5 * (t - smin2);
+    const double step = next - t;
+    t = next;
+    if (std::fabs(step) <= 1e-15 * (smin2 + std::fabs(t))) break;
+  }
+  T tT = T(t);
+  if (!std::is_same<T, double>::value) {
+    T rhsT = T(1.0);
+    if (keep >= 0) rhsT = rhsT - (x[keep] * (1.0 / s[keep])) * (x[keep] * (1.0 / s[keep]));
+    for (int it = 0; it < 2; ++it) {
+      T g = T(0.0) - rhsT, dg = T(0.0);
+      for (int i = 0; i < 3; ++i) {
+        if (i == keep) continue;
+        const T den = s[i] * s[i] + tT;
+        const T q = (s[i] * x[i]) / den;
+        g = g + q * q;
+        dg = dg - 2.0 * q * q / den;
+      }
+      tT = tT - g / dg;
+    }
+  }
+  V3<T> c;
+  for (int i = 0; i < 3; ++i) c[i] = i == keep ? x[i] : x[i] * (s[i] * s[i]) / (s[i] * s[i] + tT);
+  return c;
 }
 
-// Smooth step 0 -> 1 for x from 0 to 1 (C1).
+// The mean direction of OpenSim's "fan" (hybrid method): from each point x
+// of the chord r1-r2 the unit vector to its closest surface point, averaged
+// over the chord (OpenSim sums 298 equally spaced samples; fesarm integrates
+// the same mean by Gauss-Legendre quadrature, split where the chord crosses
+// the principal plane of the smallest semi-axis, the only place where the
+// closest point of an interior point can jump).
 template <class T>
-T smooth_step(const T& x) {
-  if (value_of(x) <= 0.0) return T(0.0);
-  if (value_of(x) >= 1.0) return T(1.0);
-  return x * x * (3.0 - 2.0 * x);
+V3<T> fan_direction(const V3<T>& r1, const V3<T>& r2, const V3<double>& s) {
+  int kmin = 0;
+  for (int i = 1; i < 3; ++i) if (s[i] < s[kmin]) kmin = i;
+  bool tie = false;
+  for (int i = 0; i < 3; ++i) if (i != kmin && s[i] == s[kmin]) tie = true;
+  T split = T(0.5);
+  bool two = false;
+  if (!tie) {
+    const double den = value_of(r2[kmin] - r1[kmin]);
+    if (std::fabs(den) > 0.0) {
+      const double tv = -value_of(r1[kmin]) / den;
+      if (tv > 1e-9 && tv < 1.0 - 1e-9) { split = (T(0.0) - r1[kmin]) / (r2[kmin] - r1[kmin]); two = true; }
+    }
+  }
+  const double* xg = gl16_nodes();
+  const double* wg = gl16_weights();
+  V3<T> sum(T(0.0), T(0.0), T(0.0));
+  auto piece = [&](const T& ta, const T& tb) {
+    const T half = 0.5 * (tb - ta), mid = 0.5 * (ta + tb);
+    for (int k = 0; k < 8; ++k) {
+      for (int sg = -1; sg <= 1; sg += 2) {
+        const T tt = mid + (sg * xg[k]) * half;
+        const V3<T> x = r1 + tt * (r2 - r1);
+        const V3<T> v = closest_on_ellipsoid(x, s) - x;
+        sum = sum + (wg[k] * half) * normalized(v);
+      }
+    }
+  };
+  if (two) { piece(T(0.0), split); piece(split, T(1.0)); }
+  else piece(T(0.0), T(1.0));
+  return normalized(sum);
 }
 }  // namespace detail
 
-// Where ellipsoid wrapping blends from the shortest-plane estimate of c1 to
-// the midpoint estimate (smooth steps; the smaller weight wins):
-//  - D, the line's distance from the centre in scaled space (the chord
-//    midpoint's |u|): shortest plane below kEllipsoidLineFrom, midpoint above
-//    kEllipsoidLineTo;
-//  - kappa = (s_min^2 + lambda) / s_min^2, the conditioning of the closest
-//    point c_i = sv_i s_i^2 / (s_i^2 + lambda) (kappa -> 0 as the chord
-//    midpoint approaches the ellipsoid's medial axis, where the closest point
-//    jumps): shortest plane below kEllipsoidKappaFrom, midpoint above
-//    kEllipsoidKappaTo.
-// Chosen on the OpenSim tables (tests/holzbaur2005/test_opensim_reference.cpp;
-// docs/holzbaur2005.md): DELT1 over DELT1hh agrees with OpenSim 3-8x better
-// than with the midpoint alone, and the continuity guard finds no ellipsoid
-// moment arm above 0.15 m (midpoint alone: up to 18.8 m for DELT3).
-constexpr double kEllipsoidLineFrom = 0.0, kEllipsoidLineTo = 0.05;
-constexpr double kEllipsoidKappaFrom = 0.2, kEllipsoidKappaTo = 0.5;
+// OpenSim's hybrid estimate of the wrapping plane's surface point c1
+// (WrapEllipsoid::wrapLine, opensim-core commit 04da5ac; rule in fesarm's
+// words, docs/holzbaur2005.md "Ellipsoid c1"): the chord r1-r2 the segment
+// cuts from the ellipsoid, the semi-axis k most parallel to the line (mu_k =
+// its direction cosine), and
+//  - the axial ("Frans") estimate: the point where the line crosses the
+//    principal plane x_k = 0 (chord fraction t_k), its closest point on that
+//    central ellipse section; trusted fully for mu_k >= 0.9, faded out for
+//    mu_k -> 0.7073 (45 deg) and when t_k comes within 0.3 of a chord end;
+//  - the fan estimate: from the chord midpoint one mean semi-axis
+//    ((s_x + s_y + s_z)/3) along the fan's mean direction, its closest point;
+//  - in between, the closest point of the linear blend of the two (weight of
+//    the axial estimate (mu_k - 0.7073)/(0.9 - 0.7073)).
+// A constrained quadrant takes a c1 on the inactive side over to the active
+// side: mirrored when the axial estimate decides alone, moved onto the
+// quadrant's boundary plane when the fan does, in proportion in between
+// (then projected back onto the surface).
+constexpr double kHybridMuFan = 0.7073, kHybridMuAxial = 0.9, kHybridEndFade = 0.3;
+
+template <class T>
+V3<T> hybrid_c1(const V3<T>& r1, const V3<T>& r2, const V3<double>& s, int wrap_axis, int wrap_sign) {
+  const V3<T> d = r2 - r1;
+  const V3<T> dn = normalized(d);
+  V3<T> mu;
+  for (int i = 0; i < 3; ++i) mu[i] = value_of(dn[i]) >= 0.0 ? dn[i] : T(0.0) - dn[i];
+  int k = 0;
+  for (int i = 1; i < 3; ++i) if (value_of(mu[i]) > value_of(mu[k])) k = i;
+  const double dk = value_of(d[k]);
+  const bool crosses = std::fabs(dk) > 0.0;
+  const T tk = crosses ? (T(0.0) - r1[k]) / d[k] : T(-1.0);
+  T mu_eff = mu[k];
+  if (value_of(mu[k]) > kHybridMuFan) {
+    const double tv = value_of(tk);
+    T fade = T(1.0);
+    if (tv < 0.0 || tv > 1.0) fade = T(0.0);
+    else if (tv < kHybridEndFade) fade = tk * (1.0 / kHybridEndFade);
+    else if (tv > 1.0 - kHybridEndFade) fade = (T(1.0) - tk) * (1.0 / kHybridEndFade);
+    if (value_of(fade) < 1.0) mu_eff = kHybridMuFan + fade * (mu[k] - kHybridMuFan);
+  }
+  const bool axial = value_of(mu_eff) > kHybridMuFan;
+  const bool fan = value_of(mu_eff) < kHybridMuAxial;
+  V3<T> c1;
+  double fan_weight = -1.0;  // < 0: the axial estimate alone
+  T w_axial = T(1.0);
+  if (axial) c1 = detail::closest_on_ellipsoid(r1 + tk * d, s, k);
+  if (fan) {
+    const V3<T> v = detail::fan_direction(r1, r2, s);
+    const double reach = (s[0] + s[1] + s[2]) / 3.0;
+    const V3<T> c_fan = detail::closest_on_ellipsoid(0.5 * (r1 + r2) + reach * v, s);
+    if (!axial) {
+      c1 = c_fan;
+      fan_weight = 1.0;
+    } else {
+      w_axial = (mu_eff - kHybridMuFan) * (1.0 / (kHybridMuAxial - kHybridMuFan));
+      c1 = detail::closest_on_ellipsoid(w_axial * c1 + (1.0 - w_axial) * c_fan, s);
+      fan_weight = 1.0 - value_of(w_axial);
+    }
+  }
+  if (wrap_sign != 0 && dsign(value_of(c1[wrap_axis])) != wrap_sign) {
+    c1[wrap_axis] = T(0.0) - c1[wrap_axis];
+    if (fan_weight > 0.0) {
+      const T keep = axial ? w_axial : T(0.0);  // 1 - fan weight, carried in T
+      c1[wrap_axis] = keep * c1[wrap_axis];
+      c1 = detail::closest_on_ellipsoid(c1, s);
+    }
+  }
+  return c1;
+}
 
 // Ellipsoid wrapping on a wrapping plane through p1 and p2 (OpenSim's
-// construction): the plane through p1, p2 and a surface point c1, the path
-// tangent within that plane and over c1's side. c1 is estimated as
-//  - midpoint (OpenSim's "midpoint" method): the surface point closest to the
-//    midpoint of the chord the segment cuts from the ellipsoid; a constrained
-//    quadrant mirrors it onto the active side. It becomes ill-defined when the
-//    line passes near the centre (the documented instability of the midpoint
-//    method: the closest point to a point near the ellipsoid's medial axis
-//    jumps, and on a thin ellipsoid the plane turns over: moment arms of
-//    metres per radian). OpenSim's hybrid method blends in an axis-based
-//    estimate there; its blend is not published in enough detail to
-//    reproduce, so fesarm blends instead towards
-//  - shortest plane: of the planes containing the line (with c1 on the
-//    active side when constrained), the one giving the shortest path. Its
-//    length is continuous in the posture and its derivative is the partial
-//    derivative at the optimal plane (envelope theorem), so no spikes.
-// The blend weight: see kEllipsoidLineFrom above.
-// The plane's derivative with the posture is carried exactly to first order
-// (one Newton step in T on dL/dpsi = 0).
+// construction): the plane through p1, p2 and the surface point c1 of
+// OpenSim's hybrid method (hybrid_c1), the path tangent within that plane
+// and over c1's side of the chord (for a quadrant-constrained ellipsoid
+// OpenSim reaches the same arc by its "wrong-way" test, which sends the path
+// round the far side when the short arc would double back at a tangent
+// point).
 template <class T>
 WrapHit<T> wrap_ellipsoid_plane(const V3<T>& p1, const V3<T>& p2, const V3<double>& s, int wrap_axis, int wrap_sign,
                                 const WrapBranch* prev = nullptr, WrapBranch* chosen = nullptr) {
-  using std::sqrt; using std::cos; using std::sin;
+  using std::sqrt;
   WrapHit<T> h;
   const V3<double> inv(1.0 / s[0], 1.0 / s[1], 1.0 / s[2]);
   const V3<T> u1 = scaled(p1, inv), u2 = scaled(p2, inv);
@@ -261,154 +470,19 @@ WrapHit<T> wrap_ellipsoid_plane(const V3<T>& p1, const V3<T>& p2, const V3<doubl
   if (!(disc > 0.0)) return h;
   const double t1 = (-B - std::sqrt(disc)) / (2.0 * A), t2 = (-B + std::sqrt(disc)) / (2.0 * A);
   if (!(t1 > 0.0 && t1 < 1.0 && t2 > 0.0 && t2 < 1.0)) return h;
-  // Chord midpoint (the line parameter is the same in both spaces).
-  const T tm = -dot(u1, d) / dot(d, d);
-  const V3<T> sv = p1 + tm * (p2 - p1);
-  const V3<T> m_u = u1 + tm * d;  // the same point, scaled: the foot of the centre on the line
+  // Chord ends (the line parameter is the same in both spaces), in T.
+  const T A_T = dot(d, d), B_T = 2.0 * dot(u1, d), C_T = dot(u1, u1) - 1.0;
+  const T root = sqrt(B_T * B_T - 4.0 * A_T * C_T);
+  const T ta = (T(0.0) - B_T - root) / (2.0 * A_T), tb = (T(0.0) - B_T + root) / (2.0 * A_T);
+  const V3<T> r1c = p1 + ta * (p2 - p1), r2c = p1 + tb * (p2 - p1);
+  const T tm = 0.5 * (ta + tb);
+  const V3<T> m_u = u1 + tm * d;  // the chord midpoint, scaled
   const bool constrained = wrap_sign != 0;
-  V3<T> cu_mid, cu_short;
-  // Closest surface point to the interior point sv: c_i = sv_i s_i^2 / (s_i^2 + lambda),
-  // sum (c_i / s_i)^2 = 1, lambda in (-min s^2, 0]; Newton in T.
-  const double smin2 = std::min(s[0] * s[0], std::min(s[1] * s[1], s[2] * s[2]));
-  T lam = T(0.0);
-  {
-    int extra = 0;
-    for (int it = 0; it < 60 && extra < 3; ++it) {
-      T f = T(-1.0), df = T(0.0);
-      for (int i = 0; i < 3; ++i) {
-        const T den = s[i] * s[i] + lam;
-        const T q = (s[i] * sv[i]) / den;
-        f = f + q * q;
-        df = df - 2.0 * q * q / den;
-      }
-      T next = lam - f / df;
-      if (value_of(next) <= -smin2) next = 0.5 * (lam + (-smin2));
-      const double step = std::fabs(value_of(next) - value_of(lam));
-      lam = next;
-      if (step < 1e-15 * smin2) ++extra;
-    }
-  }
-  // Conditioning of the closest point: kappa -> 0 near the medial axis. The
-  // weight is computed in T: its derivative is part of the path's.
-  const T kappa = (smin2 + lam) * (1.0 / smin2);
-  const T w_line = detail::smooth_step((norm(m_u) - kEllipsoidLineFrom) * (1.0 / (kEllipsoidLineTo - kEllipsoidLineFrom)));
-  const T w_kappa = detail::smooth_step((kappa - kEllipsoidKappaFrom) * (1.0 / (kEllipsoidKappaTo - kEllipsoidKappaFrom)));
-  const T w_mid_T = value_of(w_line) <= value_of(w_kappa) ? w_line : w_kappa;
-  const double w_mid = value_of(w_mid_T);
-  if (w_mid > 0.0) {
-    V3<T> c1;
-    for (int i = 0; i < 3; ++i) c1[i] = sv[i] * (s[i] * s[i]) / (s[i] * s[i] + lam);
-    // Constrained quadrant: c1 on the inactive side is mirrored onto the
-    // active side (the mirror image is on the surface: the ellipsoid is
-    // symmetric about its principal planes). Moving it to the quadrant's
-    // boundary plane instead, as fesarm did before issue 22, turns the plane
-    // over when the path runs near the centre of a thin ellipsoid.
-    if (constrained && dsign(value_of(c1[wrap_axis])) != wrap_sign) c1[wrap_axis] = -c1[wrap_axis];
-    cu_mid = scaled(c1, inv);
-  }
-  if (w_mid < 1.0) {
-    // Planes through the line: c1(psi) = the point where the ray from m_u in
-    // the direction e(psi) = cos(psi) a + sin(psi) b (perpendicular to the
-    // line) leaves the unit sphere. Basis from the coordinate axis least
-    // parallel to the line (smooth in the posture).
-    const V3<T> dn = normalized(d);
-    const V3<double> dv = value_of(dn);
-    int k = 0;
-    for (int i = 1; i < 3; ++i) if (std::fabs(dv[i]) < std::fabs(dv[k])) k = i;
-    V3<T> ek(T(0.0), T(0.0), T(0.0));
-    ek[k] = T(1.0);
-    const V3<T> a = normalized(ek - dn[k] * dn);
-    const V3<T> b = cross(dn, a);
-    auto apex = [](const V3<T>& m, const V3<T>& ea, const V3<T>& eb, const T& psi) {
-      const V3<T> e = cos(psi) * ea + sin(psi) * eb;
-      const T me = dot(m, e);
-      return m + (sqrt(me * me - dot(m, m) + 1.0) - me) * e;
-    };
-    const V3<double> mv = value_of(m_u), av = value_of(a), bv = value_of(b), u1v = value_of(u1), u2v = value_of(u2);
-    const V3<double> p1v = value_of(p1), p2v = value_of(p2);
-    auto length_at = [&](double psi) {  // path length p1 -> r1 -> arc -> r2 -> p2 (m), 1e300 if not allowed
-      const V3<double> c = detail::apex_value(mv, av, bv, psi);
-      if (constrained && dsign(c[wrap_axis]) != wrap_sign) return 1e300;
-      bool ok = false;
-      const WrapHit<double> hv = detail::wrap_over_plane(u1v, u2v, c, s, ok);
-      if (!ok) return 1e300;
-      return norm(hv.r1 - p1v) + hv.arc_m + norm(p2v - hv.r2);
-    };
-    double best = 0.0, fbest = 1e300;
-    const int grid = 36;
-    for (int g = 0; g < grid; ++g) {
-      const double psi = 2.0 * M_PI * g / grid;
-      const double f = length_at(psi);
-      if (f < fbest) { fbest = f; best = psi; }
-    }
-    if (fbest >= 1e300) return h;  // no allowed plane (cannot happen for a cutting segment)
-    // Golden-section refinement around the best grid point.
-    double lo = best - 2.0 * M_PI / grid, hi = best + 2.0 * M_PI / grid;
-    const double gr = 0.5 * (std::sqrt(5.0) - 1.0);
-    double x1 = hi - gr * (hi - lo), x2 = lo + gr * (hi - lo);
-    double f1 = length_at(x1), f2 = length_at(x2);
-    for (int it = 0; it < 40; ++it) {
-      if (f1 < f2) { hi = x2; x2 = x1; f2 = f1; x1 = hi - gr * (hi - lo); f1 = length_at(x1); }
-      else { lo = x1; x1 = x2; f1 = f2; x2 = lo + gr * (hi - lo); f2 = length_at(x2); }
-    }
-    double psi_v = 0.5 * (lo + hi);
-    const double dpsi = 1e-4;
-    for (int it = 0; it < 2; ++it) {  // polish: Newton on dL/dpsi = 0 (central differences)
-      const double gm = length_at(psi_v - dpsi), g0 = length_at(psi_v), gp = length_at(psi_v + dpsi);
-      const double H2 = (gp - 2.0 * g0 + gm) / (dpsi * dpsi);
-      if (!(gm < 1e300 && gp < 1e300 && H2 > 0.0)) break;
-      const double step = (gp - gm) / (2.0 * dpsi) / H2;
-      if (std::fabs(step) > dpsi) break;
-      psi_v -= step;
-    }
-    T psi = T(psi_v);
-    // One Newton step in T on dL/dpsi = 0 carries dpsi*/dq (implicit function
-    // theorem); its value part is ~0. Skipped at a boundary of the allowed set.
-    const double fm = length_at(psi_v - dpsi), f0 = length_at(psi_v), fp = length_at(psi_v + dpsi);
-    const double H = (fp - 2.0 * f0 + fm) / (dpsi * dpsi);
-    if (!std::is_same<T, double>::value && fm < 1e300 && fp < 1e300 && H > 0.0) {
-      auto length_T = [&](const T& ps) {
-        bool ok = false;
-        const WrapHit<T> ht = detail::wrap_over_plane(u1, u2, apex(m_u, a, b, ps), s, ok);
-        return norm(ht.r1 - p1) + ht.arc_m + norm(p2 - ht.r2);
-      };
-      // Two steps: the first carries the first derivatives of psi*, the
-      // second (with the curvature in T) the second derivatives.
-      for (int it = 0; it < 2; ++it) {
-        const T lp = length_T(psi + dpsi), lm = length_T(psi - dpsi);
-        const T g = (lp - lm) * (1.0 / (2.0 * dpsi));
-        const T Hd = it == 0 ? T(H) : (lp - 2.0 * length_T(psi) + lm) * (1.0 / (dpsi * dpsi));
-        psi = psi - g / Hd;
-      }
-    } else if (!std::is_same<T, double>::value && constrained && (fm >= 1e300) != (fp >= 1e300)) {
-      // The shortest allowed plane is on the quadrant's boundary: apex[axis] = 0
-      // there; find it and carry its derivative (one Newton step in T).
-      double in = psi_v, out = fm >= 1e300 ? psi_v - dpsi : psi_v + dpsi;
-      for (int it = 0; it < 60; ++it) {
-        const double mid = 0.5 * (in + out);
-        if (dsign(detail::apex_value(mv, av, bv, mid)[wrap_axis]) == wrap_sign) in = mid; else out = mid;
-      }
-      const double eps = 1e-6;
-      const double slope = (detail::apex_value(mv, av, bv, in + eps)[wrap_axis] -
-                            detail::apex_value(mv, av, bv, in - eps)[wrap_axis]) / (2.0 * eps);
-      if (std::fabs(slope) > 1e-12) {
-        psi = T(in);
-        for (int it = 0; it < 2; ++it) {
-          const T sl = it == 0 ? T(slope)
-                               : (apex(m_u, a, b, psi + eps)[wrap_axis] - apex(m_u, a, b, psi - eps)[wrap_axis]) * (1.0 / (2.0 * eps));
-          psi = psi - apex(m_u, a, b, psi)[wrap_axis] / sl;
-        }
-      }
-    }
-    cu_short = apex(m_u, a, b, psi);
-  }
-  V3<T> cu;
-  if (w_mid >= 1.0) cu = cu_mid;
-  else if (w_mid <= 0.0) cu = cu_short;
-  else cu = normalized(w_mid_T * cu_mid + (1.0 - w_mid_T) * cu_short);
+  V3<T> cu = scaled(hybrid_c1(r1c, r2c, s, wrap_axis, wrap_sign), inv);
   if (prev && prev->has_c1 && constrained) {
-    // Previous-wrap memory: c1 stays on the side of the line it had; if the
-    // estimate turned over, c1 is the surface point the other way from m_u.
+    // Previous-wrap memory (fesarm's option, not OpenSim's rule): c1 stays
+    // on the side of the line it had; if the estimate turned over, c1 is the
+    // surface point the other way from m_u.
     const V3<double> dv = normalized(value_of(d));
     const V3<double> w_now = value_of(cu) - value_of(m_u), w_prev = prev->c1_u - prev->m_u;
     const V3<double> n_now = w_now - dot(w_now, dv) * dv, n_prev = w_prev - dot(w_prev, dv) * dv;

@@ -539,3 +539,56 @@ TEST_CASE("holzbaur2005_continuity_guard_full_issue_22_target", "[.][issue22-tar
   // The same draw, every muscle: not met yet (see above).
   CHECK(continuity_guard().max_R < 0.15);
 }
+
+// Diagnostic (issue 22): FESARM_HOLZ_DIAG="MUSCLE:posture" prints fesarm's
+// path at one random-table posture, every node in each of the muscle's wrap
+// frames, and OpenSim's length. Run by hand: "[issue22-diag]".
+#include "arm_models/holzbaur2005/arm_eval.h"
+TEST_CASE("holzbaur2005_random_row_path_diagnostic", "[.][issue22-diag]") {
+  const char* spec = std::getenv("FESARM_HOLZ_DIAG");
+  if (!spec) return;
+  const std::string s(spec);
+  const std::string name = s.substr(0, s.find(':'));
+  const int id = std::atoi(s.substr(s.find(':') + 1).c_str());
+  const auto arm = reference_arm(false);
+  const auto rows = fesarm::test::read_reference_geometry(FESARM_HOLZBAUR2005_REFERENCE_DIR, "random_");
+  for (const auto& r : rows) {
+    if (r.posture_id != id || r.muscle != name) continue;
+    int mi = -1;
+    for (int i = 0; i < arm->num_muscles(); ++i) if (arm->muscle(i).name == name) mi = i;
+    REQUIRE(mi >= 0);
+    fesarm::holz::Kinematics<double> k;
+    fesarm::holz::eval_kinematics(*arm, r.q, k);
+    std::vector<fesarm::holz::PathNode<double>> path;
+    unsigned eng = 0;
+    const double L = fesarm::holz::muscle_length<double>(*arm, mi, k, &eng, &path);
+    std::printf("%s posture %d: fesarm %.5f OpenSim %.5f m\n", name.c_str(), id, L, r.mt_length);
+    const auto& m = arm->osim();
+    const auto& mu = m.muscles[static_cast<std::size_t>(arm->muscle(mi).osim_index)];
+    for (const auto& pw : mu.wraps) {
+      const auto& wo = m.wrap_objects[static_cast<std::size_t>(pw.wrap_object)];
+      const auto X_TW = fesarm::holz::compose(k.X_TB[static_cast<std::size_t>(wo.body)], wo.X_BW);
+      const auto X_WT = X_TW.inverse();
+      std::printf(" wrap %s (type %d, axis %d sign %d, range %d..%d):\n", wo.name.c_str(), static_cast<int>(wo.type),
+                  wo.wrap_axis, wo.wrap_sign, pw.range_start, pw.range_end);
+      for (const auto& n : path) {
+        const auto p = X_WT * n.p_T;
+        std::printf("   node point %d wrap %d arc %.5f : % .6f % .6f % .6f\n", n.point, n.wrap, n.arc, p[0], p[1], p[2]);
+      }
+      if (wo.type != fesarm::OsimWrapObject::Type::Ellipsoid) continue;
+      std::vector<fesarm::holz::V3<double>> pts;
+      for (const auto& n : path) if (n.wrap < 0) pts.push_back(X_WT * n.p_T);
+      for (std::size_t j = 1; j < pts.size(); ++j) {
+        const auto a = pts[j - 1], b = pts[j];
+        const fesarm::holz::V3<double> inv(1.0 / wo.dimensions_m[0], 1.0 / wo.dimensions_m[1], 1.0 / wo.dimensions_m[2]);
+        const auto ua = fesarm::holz::scaled(a, inv), ub = fesarm::holz::scaled(b, inv), d = ub - ua;
+        const double A = dot(d, d), B = 2 * dot(ua, d), C = dot(ua, ua) - 1, disc = B * B - 4 * A * C;
+        if (disc <= 0) continue;
+        const double ta = (-B - std::sqrt(disc)) / (2 * A), tb = (-B + std::sqrt(disc)) / (2 * A);
+        if (!(ta > 0 && tb < 1)) continue;
+        const auto c1 = fesarm::holz::hybrid_c1(a + ta * (b - a), a + tb * (b - a), wo.dimensions_m, wo.wrap_axis, wo.wrap_sign);
+        std::printf("   segment %zu cuts: c1 % .6f % .6f % .6f\n", j, c1[0], c1[1], c1[2]);
+      }
+    }
+  }
+}
