@@ -84,6 +84,16 @@ template <class T, int N> Dual<T, N> asin(const Dual<T, N>& a) {
   using std::asin; using std::sqrt;
   return chain(a, T(asin(a.v)), T(1.0) / sqrt(T(1.0) - a.v * a.v));
 }
+template <class T, int N> Dual<T, N> sinh(const Dual<T, N>& a) {
+  using std::sinh; using std::cosh; return chain(a, T(sinh(a.v)), T(cosh(a.v)));
+}
+template <class T, int N> Dual<T, N> cosh(const Dual<T, N>& a) {
+  using std::sinh; using std::cosh; return chain(a, T(cosh(a.v)), T(sinh(a.v)));
+}
+template <class T, int N> Dual<T, N> asinh(const Dual<T, N>& a) {
+  using std::asinh; using std::sqrt;
+  return chain(a, T(asinh(a.v)), T(1.0) / sqrt(T(1.0) + a.v * a.v));
+}
 template <class T, int N> Dual<T, N> atan2(const Dual<T, N>& y, const Dual<T, N>& x) {
   using std::atan2;
   Dual<T, N> r; r.v = atan2(y.v, x.v);

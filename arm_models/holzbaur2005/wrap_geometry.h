@@ -25,6 +25,7 @@
 #include <algorithm>
 #include <cmath>
 #include <type_traits>
+#include <utility>
 
 #include "arm_models/holzbaur2005/spatial.h"
 #include "arm_models/holzbaur2005/wrap_memory.h"
@@ -279,6 +280,17 @@ WrapHit<T> wrap_over_plane(const V3<T>& u1, const V3<T>& u2, const V3<T>& cu, co
 }  // namespace detail
 
 namespace detail {
+// Newton steps in T after convergence in double: one carries exact first
+// derivatives (Dual), two exact second derivatives (nested Dual).
+template <class T, class = void>
+struct is_nested_dual : std::false_type {};
+template <class T>
+struct is_nested_dual<T, std::void_t<decltype(std::declval<T>().v.v)>> : std::true_type {};
+template <class T>
+constexpr int newton_steps_for_derivatives() { return is_nested_dual<T>::value ? 2 : 1; }
+}  // namespace detail
+
+namespace detail {
 // Closest point of the ellipsoid surface sum (c_i / s_i)^2 = 1 to a point x
 // inside or outside it: c_i = x_i s_i^2 / (s_i^2 + t) with t the root of
 // g(t) = sum (s_i x_i / (s_i^2 + t))^2 - 1 on (-s_min^2, inf), where g is
@@ -287,7 +299,7 @@ namespace detail {
 // x_keep = const. Newton in double to convergence, then two Newton steps in T
 // (implicit function theorem: first and second derivatives of t exact).
 template <class T>
-V3<T> closest_on_ellipsoid(const V3<T>& x, const V3<double>& s, int keep = -1) {
+V3<T> closest_on_ellipsoid(const V3<T>& x, const V3<double>& s, int keep = -1, double* warm = nullptr) {
   const V3<double> xv = value_of(x);
   double smin2 = 1e300, rhs = 1.0;
   for (int i = 0; i < 3; ++i) {
@@ -306,7 +318,7 @@ V3<T> closest_on_ellipsoid(const V3<T>& x, const V3<double>& s, int keep = -1) {
     }
     return g;
   };
-  double t = 0.0;
+  double t = warm && *warm > -smin2 ? *warm : 0.0;
   for (int it = 0; it < 100; ++it) {
     double dg = 0.0;
     const double g = g_value(t, dg);
@@ -317,11 +329,12 @@ V3<T> closest_on_ellipsoid(const V3<T>& x, const V3<double>& s, int keep = -1) {
     t = next;
     if (std::fabs(step) <= 1e-15 * (smin2 + std::fabs(t))) break;
   }
+  if (warm) *warm = t;
   T tT = T(t);
   if (!std::is_same<T, double>::value) {
     T rhsT = T(1.0);
     if (keep >= 0) rhsT = rhsT - (x[keep] * (1.0 / s[keep])) * (x[keep] * (1.0 / s[keep]));
-    for (int it = 0; it < 2; ++it) {
+    for (int it = 0; it < newton_steps_for_derivatives<T>(); ++it) {
       T g = T(0.0) - rhsT, dg = T(0.0);
       for (int i = 0; i < 3; ++i) {
         if (i == keep) continue;
@@ -341,40 +354,85 @@ V3<T> closest_on_ellipsoid(const V3<T>& x, const V3<double>& s, int keep = -1) {
 // The mean direction of OpenSim's "fan" (hybrid method): from each point x
 // of the chord r1-r2 the unit vector to its closest surface point, averaged
 // over the chord (OpenSim sums 298 equally spaced samples; fesarm integrates
-// the same mean by Gauss-Legendre quadrature, split where the chord crosses
-// the principal plane of the smallest semi-axis, the only place where the
-// closest point of an interior point can jump).
+// the same mean by Gauss-Legendre quadrature). Where the closest point is
+// ill-conditioned the integrand changes fast, and fixed nodes would make the
+// quadrature (and the path) jitter as the chord moves; so the chord is split
+// at its point t* nearest the ellipsoid's medial set, and:
+//  - three different semi-axes: the medial set is a region of the plane of
+//    the smallest semi-axis, where the closest point jumps: split where the
+//    chord crosses that plane, Gauss-Legendre on each side;
+//  - a spheroid or a sphere: the medial set is the symmetry axis (the
+//    centre): near it the integrand varies on the scale of the chord's
+//    distance delta from it, like 1 / sqrt(delta^2 + v^2 tau^2) in tau = t - t*;
+//    the substitution tau = (delta / v) sinh(w) makes that smooth in w, and
+//    Gauss-Legendre runs in w on each side of t*.
 template <class T>
 V3<T> fan_direction(const V3<T>& r1, const V3<T>& r2, const V3<double>& s) {
-  int kmin = 0;
-  for (int i = 1; i < 3; ++i) if (s[i] < s[kmin]) kmin = i;
-  bool tie = false;
-  for (int i = 0; i < 3; ++i) if (i != kmin && s[i] == s[kmin]) tie = true;
-  T split = T(0.5);
-  bool two = false;
-  if (!tie) {
-    const double den = value_of(r2[kmin] - r1[kmin]);
-    if (std::fabs(den) > 0.0) {
-      const double tv = -value_of(r1[kmin]) / den;
-      if (tv > 1e-9 && tv < 1.0 - 1e-9) { split = (T(0.0) - r1[kmin]) / (r2[kmin] - r1[kmin]); two = true; }
+  using std::asinh; using std::sinh; using std::cosh; using std::sqrt;
+  // 6-point Gauss-Legendre per piece (nodes +-x, weights w).
+  static const double xg[3] = {0.2386191860831969, 0.6612093864662645, 0.9324695142031521};
+  static const double wg[3] = {0.4679139345726910, 0.3607615730481386, 0.1713244923791704};
+  V3<T> sum(T(0.0), T(0.0), T(0.0));
+  const V3<T> d = r2 - r1;
+  double warm = 0.0;  // Newton start: the previous node's multiplier
+  auto blade = [&](const T& tt, const T& weight) {
+    const V3<T> x = r1 + tt * d;
+    const V3<T> v = closest_on_ellipsoid(x, s, -1, &warm) - x;
+    sum = sum + weight * normalized(v);
+  };
+  auto gl = [&](const T& ta, const T& tb) {  // plain Gauss-Legendre on [ta, tb]
+    const T half = 0.5 * (tb - ta), mid = 0.5 * (ta + tb);
+    for (int k = 0; k < 3; ++k)
+      for (int sg = -1; sg <= 1; sg += 2) blade(mid + (sg * xg[k]) * half, wg[k] * half);
+  };
+  // Which axes are equal: the distinct one of a spheroid (axis of symmetry), all equal: sphere.
+  const bool e01 = s[0] == s[1], e12 = s[1] == s[2], e02 = s[0] == s[2];
+  const bool sphere = e01 && e12;
+  int sym = -1;  // spheroid: the symmetry axis (the medial axis lies on it only if it is the longest)
+  if (!sphere) {
+    if (e01) sym = 2; else if (e12) sym = 0; else if (e02) sym = 1;
+  }
+  const bool axis_medial = sphere || (sym >= 0 && s[sym] > s[(sym + 1) % 3]);
+  if (axis_medial) {
+    // Distance of the chord from the axis (sphere: from the centre) and the nearest point.
+    V3<T> a = r1, dd = d;
+    if (!sphere) { a[sym] = T(0.0); dd[sym] = T(0.0); }
+    const T v2 = dot(dd, dd);
+    const double v2v = value_of(v2);
+    if (v2v > 0.0) {
+      const T ts = (T(0.0) - dot(a, dd)) / v2;
+      const V3<T> foot = a + ts * dd;
+      T delta = sqrt(dot(foot, foot) + 1e-24);
+      const T v = sqrt(v2);
+      const T wa = asinh((T(0.0) - ts) * v / delta), wb = asinh((T(1.0) - ts) * v / delta);
+      auto sinh_piece = [&](const T& w0, const T& w1) {
+        const T half = 0.5 * (w1 - w0), mid = 0.5 * (w0 + w1);
+        for (int k = 0; k < 3; ++k)
+          for (int sg = -1; sg <= 1; sg += 2) {
+            const T w = mid + (sg * xg[k]) * half;
+            blade(ts + (delta / v) * sinh(w), (wg[k] * half) * (delta / v) * cosh(w));
+          }
+      };
+      const double tsv = value_of(ts);
+      if (tsv > 0.0 && tsv < 1.0) { sinh_piece(wa, T(0.0)); sinh_piece(T(0.0), wb); }
+      else sinh_piece(wa, wb);
+      return normalized(sum);
     }
   }
-  const double* xg = gl16_nodes();
-  const double* wg = gl16_weights();
-  V3<T> sum(T(0.0), T(0.0), T(0.0));
-  auto piece = [&](const T& ta, const T& tb) {
-    const T half = 0.5 * (tb - ta), mid = 0.5 * (ta + tb);
-    for (int k = 0; k < 8; ++k) {
-      for (int sg = -1; sg <= 1; sg += 2) {
-        const T tt = mid + (sg * xg[k]) * half;
-        const V3<T> x = r1 + tt * (r2 - r1);
-        const V3<T> v = closest_on_ellipsoid(x, s) - x;
-        sum = sum + (wg[k] * half) * normalized(v);
-      }
+  int kmin = 0;
+  for (int i = 1; i < 3; ++i) if (s[i] < s[kmin]) kmin = i;
+  const double den = value_of(d[kmin]);
+  // Three different semi-axes, or an oblate spheroid (medial disk): split at the smallest axis's plane.
+  if (!sphere && std::fabs(den) > 0.0) {
+    const double tv = -value_of(r1[kmin]) / den;
+    if (tv > 1e-9 && tv < 1.0 - 1e-9) {
+      const T split = (T(0.0) - r1[kmin]) / d[kmin];
+      gl(T(0.0), split);
+      gl(split, T(1.0));
+      return normalized(sum);
     }
-  };
-  if (two) { piece(T(0.0), split); piece(split, T(1.0)); }
-  else piece(T(0.0), T(1.0));
+  }
+  gl(T(0.0), T(1.0));
   return normalized(sum);
 }
 }  // namespace detail

@@ -162,30 +162,37 @@ TEST_CASE("holzbaur2005_sweeps_match_opensim", "[holzbaur2005][reference]") {
   CHECK(rms(c.all_ma) < 1e-3);
   CHECK(c.worst_len_rms < 2e-3);
   CHECK(c.worst_ma_rms < 2e-3);
+  // What is met today (issue 22, OpenSim's hybrid c1): 0.121 / 0.028 mm, worst muscle PT 0.289 / 0.095 mm.
+  CHECK(rms(c.all_len) < 0.15e-3);
+  CHECK(rms(c.all_ma) < 0.05e-3);
+  CHECK(c.worst_len_rms < 0.35e-3);
+  CHECK(c.worst_ma_rms < 0.15e-3);
 }
 
-// Met on the random postures (issue 22): every muscle whose length and
-// moment arm the open causes below do not reach is within 1 mm RMS of OpenSim.
-// Open (docs/holzbaur2005.md, "Reference comparison"): LAT1-3 (quadrant-
-// constrained cylinders and sphere), BIClong (one row where OpenSim wraps the
-// long way; moment arms where fesarm's shortest plane differs from OpenSim's
-// hybrid c1), PECM1/PECM3 (PEC12hum / PEC3hum cylinders), DELT3 lengths (TMAJ
-// sphere after delt3hum).
+// Met on the random postures (issue 22): every muscle whose length the open
+// causes below do not reach is within 1 mm RMS of OpenSim, and every muscle's
+// moment arm is (since OpenSim's hybrid ellipsoid c1 and constrained-sphere
+// rule: BIClong 2.98 -> 0.003 mm, LAT3 0.80 -> 0.016 mm; all 0.74 -> 0.015 mm,
+// checked below 0.05 mm overall). Open lengths (docs/holzbaur2005.md,
+// "Reference comparison"): LAT1-3 (quadrant-constrained cylinders), BIClong
+// (posture 189: OpenSim's tangent-point solver reaches the other tangent
+// point), DELT3 (the same solver basin, and three rows where OpenSim is
+// shorter than the straight line, unexplained), PECM1 (PEC12hum / PEC1hh).
 TEST_CASE("holzbaur2005_random_postures_match_opensim_except_open_muscles", "[holzbaur2005][reference]") {
   const Comparison c = compare_with_opensim("random_", "random");
   CHECK(c.len_rows > 1900);
   const std::vector<std::string> open_length = {"BIClong", "DELT3", "LAT1", "LAT2", "LAT3", "PECM1"};
-  // LAT1, LAT2, PECM3 moment arms closed by the cylinder end test at OpenSim's
-  // slid tangent points (issue 22; 1.56/1.32/1.20 -> 0.013/0.009/0.003 mm).
-  const std::vector<std::string> open_moment_arm = {"BIClong", "LAT3"};
   auto is_in = [](const std::vector<std::string>& v, const std::string& m) { return std::find(v.begin(), v.end(), m) != v.end(); };
   int checked = 0;
   for (const auto& [name, m] : c.muscle) {
     INFO(name);
     if (!is_in(open_length, name)) { CHECK(rms(m.len_err) < 1e-3); ++checked; }
-    if (!is_in(open_moment_arm, name)) { CHECK(rms(m.ma_err) < 1e-3); ++checked; }
+    CHECK(rms(m.ma_err) < 1e-3);
+    ++checked;
   }
-  CHECK(checked == 16 + 16 - 6 - 2);
+  CHECK(checked == 16 + 16 - 6);
+  CHECK(rms(c.all_ma) < 5e-5);  // 0.015 mm measured
+  CHECK(c.worst_ma_rms < 1e-4);  // INFSP 0.068 mm
 }
 
 // The issue's full targets on the random postures: NOT met yet (LAT1-3,
@@ -400,7 +407,7 @@ TEST_CASE("holzbaur2005_random_rows_branch_alternatives", "[.][issue22-branches]
 // constrained wrap switches (OpenSim's legacy rules, kept for fidelity; listed).
 // Checked: no spike in any muscle outside the open set below (before issue 22
 // the midpoint c1 gave DELT3 18.8 m, PECM1 720 m, BIClong 5.2 m). Open, and
-// reported: LAT2/LAT3 (constrained cylinders and sphere flip sides: jumps and
+// reported: DELT3 (OpenSim's hybrid c1 on delt3hum: the fan cancels at high elevation), LAT1-3 (constrained cylinders and sphere flip sides: jumps and
 // spikes), PECM1 (one posture, PEC12hum) and PECM3 (PEC3hum); the full issue
 // target (no spike anywhere, no inconsistent step) is the hidden
 // [issue22-targets] check at the end (fails today; run by hand).
@@ -513,7 +520,11 @@ GuardResult run_continuity_guard() {
   for (const auto& [m, v] : smooth_jumps)
     std::printf("holzbaur2005 guard: INCONSISTENT %-8s length change vs moment arms without a wrap switch on %d pairs, largest %.3f mm (%s)\n",
                 m.c_str(), v.first, 1e3 * v.second, smooth_jump_at[m].c_str());
-  const std::vector<std::string> open = {"LAT1", "LAT2", "LAT3", "PECM1", "PECM3"};
+  // DELT3 reopened by OpenSim's hybrid ellipsoid c1 (issue 22, fourth session):
+  // on the thin delt3hum at shoulder elevation > 138 deg the fan's unit vectors
+  // cancel (mean length ~0.03) and its direction, so c1 and the path, turn
+  // steeply (up to 16.7 m moment arms at 223 of 10^4 postures; docs).
+  const std::vector<std::string> open = {"DELT3", "LAT1", "LAT2", "LAT3", "PECM1", "PECM3"};
   int closed_spikes = 0;
   for (const auto& [m, v] : spikes)
     if (std::find(open.begin(), open.end(), m) == open.end()) closed_spikes += v.first;
@@ -540,10 +551,27 @@ TEST_CASE("holzbaur2005_continuity_guard_full_issue_22_target", "[.][issue22-tar
   CHECK(continuity_guard().max_R < 0.15);
 }
 
-// Diagnostic (issue 22): FESARM_HOLZ_DIAG="MUSCLE:posture" prints fesarm's
-// path at one random-table posture, every node in each of the muscle's wrap
-// frames, and OpenSim's length. Run by hand: "[issue22-diag]".
+// Diagnostics (issue 22, run by hand): the chord a segment a-b (wrap frame)
+// cuts from an ellipsoid of semi-axes s; false if it does not cut it.
 #include "arm_models/holzbaur2005/arm_eval.h"
+namespace {
+bool ellipsoid_chord(const fesarm::holz::V3<double>& a, const fesarm::holz::V3<double>& b, const fesarm::holz::V3<double>& s,
+                     fesarm::holz::V3<double>& r1, fesarm::holz::V3<double>& r2) {
+  const fesarm::holz::V3<double> inv(1.0 / s[0], 1.0 / s[1], 1.0 / s[2]);
+  const auto ua = fesarm::holz::scaled(a, inv), ub = fesarm::holz::scaled(b, inv), d = ub - ua;
+  const double A = dot(d, d), B = 2 * dot(ua, d), C = dot(ua, ua) - 1, disc = B * B - 4 * A * C;
+  if (disc <= 0) return false;
+  const double ta = (-B - std::sqrt(disc)) / (2 * A), tb = (-B + std::sqrt(disc)) / (2 * A);
+  if (!(ta > 0 && tb < 1)) return false;
+  r1 = a + ta * (b - a);
+  r2 = a + tb * (b - a);
+  return true;
+}
+}  // namespace
+
+// FESARM_HOLZ_DIAG="MUSCLE:posture" prints fesarm's path at one random-table
+// posture, every node in each of the muscle's wrap frames, the hybrid c1 of
+// each segment cutting an ellipsoid, and OpenSim's length: "[issue22-diag]".
 TEST_CASE("holzbaur2005_random_row_path_diagnostic", "[.][issue22-diag]") {
   const char* spec = std::getenv("FESARM_HOLZ_DIAG");
   if (!spec) return;
@@ -579,15 +607,58 @@ TEST_CASE("holzbaur2005_random_row_path_diagnostic", "[.][issue22-diag]") {
       std::vector<fesarm::holz::V3<double>> pts;
       for (const auto& n : path) if (n.wrap < 0) pts.push_back(X_WT * n.p_T);
       for (std::size_t j = 1; j < pts.size(); ++j) {
-        const auto a = pts[j - 1], b = pts[j];
-        const fesarm::holz::V3<double> inv(1.0 / wo.dimensions_m[0], 1.0 / wo.dimensions_m[1], 1.0 / wo.dimensions_m[2]);
-        const auto ua = fesarm::holz::scaled(a, inv), ub = fesarm::holz::scaled(b, inv), d = ub - ua;
-        const double A = dot(d, d), B = 2 * dot(ua, d), C = dot(ua, ua) - 1, disc = B * B - 4 * A * C;
-        if (disc <= 0) continue;
-        const double ta = (-B - std::sqrt(disc)) / (2 * A), tb = (-B + std::sqrt(disc)) / (2 * A);
-        if (!(ta > 0 && tb < 1)) continue;
-        const auto c1 = fesarm::holz::hybrid_c1(a + ta * (b - a), a + tb * (b - a), wo.dimensions_m, wo.wrap_axis, wo.wrap_sign);
+        fesarm::holz::V3<double> r1, r2;
+        if (!ellipsoid_chord(pts[j - 1], pts[j], wo.dimensions_m, r1, r2)) continue;
+        const auto c1 = fesarm::holz::hybrid_c1(r1, r2, wo.dimensions_m, wo.wrap_axis, wo.wrap_sign);
         std::printf("   segment %zu cuts: c1 % .6f % .6f % .6f\n", j, c1[0], c1[1], c1[2]);
+      }
+    }
+  }
+}
+
+// Diagnostic: FESARM_HOLZ_Q="MUSCLE:q0,q1,q2,q3,q4:dof:h" prints the length
+// and the path's nodes in each ellipsoid frame at q + k h e_dof, k = -5..5.
+TEST_CASE("holzbaur2005_posture_sweep_diagnostic", "[.][issue22-diag]") {
+  const char* spec = std::getenv("FESARM_HOLZ_Q");
+  if (!spec) return;
+  std::string s(spec);
+  const std::string name = s.substr(0, s.find(':'));
+  s = s.substr(s.find(':') + 1);
+  double q0[5];
+  std::sscanf(s.c_str(), "%lf,%lf,%lf,%lf,%lf", &q0[0], &q0[1], &q0[2], &q0[3], &q0[4]);
+  s = s.substr(s.find(':') + 1);
+  int dof = 0;
+  double h = 0;
+  std::sscanf(s.c_str(), "%d:%lf", &dof, &h);
+  const auto arm = reference_arm(false);
+  int mi = -1;
+  for (int i = 0; i < arm->num_muscles(); ++i) if (arm->muscle(i).name == name) mi = i;
+  REQUIRE(mi >= 0);
+  const auto& m = arm->osim();
+  const auto& mu = m.muscles[static_cast<std::size_t>(arm->muscle(mi).osim_index)];
+  for (int k = -5; k <= 5; ++k) {
+    double q[5];
+    for (int j = 0; j < 5; ++j) q[j] = q0[j];
+    q[dof] += k * h;
+    fesarm::holz::Kinematics<double> kin;
+    fesarm::holz::eval_kinematics(*arm, q, kin);
+    std::vector<fesarm::holz::PathNode<double>> path;
+    unsigned eng = 0;
+    const double L = fesarm::holz::muscle_length<double>(*arm, mi, kin, &eng, &path);
+    std::printf("k %+d L %.6f engaged %u\n", k, L, eng);
+    for (const auto& pw : mu.wraps) {
+      const auto& wo = m.wrap_objects[static_cast<std::size_t>(pw.wrap_object)];
+      if (wo.type != fesarm::OsimWrapObject::Type::Ellipsoid || !wo.active) continue;
+      const auto X_WT = fesarm::holz::compose(kin.X_TB[static_cast<std::size_t>(wo.body)], wo.X_BW).inverse();
+      std::vector<fesarm::holz::V3<double>> pts;
+      for (const auto& n : path) if (n.wrap < 0) pts.push_back(X_WT * n.p_T);
+      for (std::size_t j = 1; j < pts.size(); ++j) {
+        fesarm::holz::V3<double> r1, r2;
+        if (!ellipsoid_chord(pts[j - 1], pts[j], wo.dimensions_m, r1, r2)) continue;
+        const auto c1 = fesarm::holz::hybrid_c1(r1, r2, wo.dimensions_m, wo.wrap_axis, wo.wrap_sign);
+        const auto dn = normalized(r2 - r1);
+        std::printf("   %s seg %zu dir % .4f % .4f % .4f r1 % .5f % .5f % .5f r2 % .5f % .5f % .5f c1 % .6f % .6f % .6f\n",
+                    wo.name.c_str(), j, dn[0], dn[1], dn[2], r1[0], r1[1], r1[2], r2[0], r2[1], r2[2], c1[0], c1[1], c1[2]);
       }
     }
   }
