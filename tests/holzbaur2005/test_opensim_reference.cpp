@@ -521,7 +521,7 @@ GuardResult run_continuity_guard() {
     std::printf("holzbaur2005 guard: INCONSISTENT %-8s length change vs moment arms without a wrap switch on %d pairs, largest %.3f mm (%s)\n",
                 m.c_str(), v.first, 1e3 * v.second, smooth_jump_at[m].c_str());
   // DELT3 reopened by OpenSim's hybrid ellipsoid c1 (issue 22, fourth session):
-  // on the thin delt3hum at shoulder elevation > 138 deg the fan's unit vectors
+  // on the thin delt3hum at shoulder elevation >= 110 deg the fan's unit vectors
   // cancel (mean length ~0.03) and its direction, so c1 and the path, turn
   // steeply (up to 16.7 m moment arms at 223 of 10^4 postures; docs).
   const std::vector<std::string> open = {"DELT3", "LAT1", "LAT2", "LAT3", "PECM1", "PECM3"};
