@@ -415,9 +415,10 @@ TEST_CASE("liao_study_paper_targets_regression", "[liao]") {
   CHECK(r.proposed.force_residual_Nm < 1e-5);
   // Cost ratio. The paper's target (1.5-3x) is MISSED by this model and is
   // deliberately not asserted: along the lateral null space the cost of force
-  // control falls with elevation, so the stable optimum (q2 65.9 deg, at the
-  // DELT2 wrap switch) is cheaper than the minimal-PE baseline (19 deg):
-  // 0.7956 / 1.3112 = 0.607 (docs/liao_stability.md, "Results vs the paper").
+  // control falls with elevation, so the stable optimum (q2 76.6 deg since
+  // issue 22's OpenSim wrap rules; 65.9 deg at the DELT2 wrap switch before)
+  // is cheaper than the minimal-PE baseline (19 deg): 0.7924 / 1.3108 = 0.605
+  // (docs/liao_stability.md, "Earlier result").
   // This pins that documented behaviour, so that a change in the physics (or
   // the optimiser landing elsewhere) fails here and the doc gets revisited.
   const double ratio = r.proposed.cost / r.baseline.cost;
@@ -425,11 +426,11 @@ TEST_CASE("liao_study_paper_targets_regression", "[liao]") {
                       << r.proposed.q2_rad / kDegT << " cost " << r.proposed.cost << "; ratio " << ratio);
   CHECK(ratio == Approx(0.607).margin(0.02));
   CHECK(r.baseline.cost == Approx(1.311).margin(0.01));
-  CHECK(r.proposed.q2_rad / kDegT == Approx(65.9).margin(1.0));
+  CHECK(r.proposed.q2_rad / kDegT == Approx(76.6).margin(1.0));
   // lambda_max is a smooth constraint only where the top eigenvalue is simple:
-  // at the optimum it is separated from the next by 1.155 N m/rad (documented)
+  // at the optimum it is separated from the next by 0.627 N m/rad (documented)
   CHECK(r.proposed_top_eigen_gap > 0.5);
-  CHECK(r.proposed_top_eigen_gap == Approx(1.155).margin(0.05));
+  CHECK(r.proposed_top_eigen_gap == Approx(0.627).margin(0.05));
   // spline error: measured at every midpoint for every tabulated quantity
   REQUIRE(r.spline_errors.size() == 10);
   for (const LiaoSplineError& e : r.spline_errors) {
