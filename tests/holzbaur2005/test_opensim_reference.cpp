@@ -587,6 +587,7 @@ TEST_CASE("holzbaur2005_random_row_path_diagnostic", "[.][issue22-diag]") {
     REQUIRE(mi >= 0);
     fesarm::holz::Kinematics<double> k;
     fesarm::holz::eval_kinematics(*arm, r.q, k);
+    fesarm::holz::eval_wrap_frames(*arm, k);
     std::vector<fesarm::holz::PathNode<double>> path;
     unsigned eng = 0;
     const double L = fesarm::holz::muscle_length<double>(*arm, mi, k, &eng, &path);
@@ -642,6 +643,7 @@ TEST_CASE("holzbaur2005_posture_sweep_diagnostic", "[.][issue22-diag]") {
     q[dof] += k * h;
     fesarm::holz::Kinematics<double> kin;
     fesarm::holz::eval_kinematics(*arm, q, kin);
+    fesarm::holz::eval_wrap_frames(*arm, kin);
     std::vector<fesarm::holz::PathNode<double>> path;
     unsigned eng = 0;
     const double L = fesarm::holz::muscle_length<double>(*arm, mi, kin, &eng, &path);
