@@ -365,6 +365,12 @@ V3<T> closest_on_ellipsoid(const V3<T>& x, const V3<double>& s, int keep = -1, d
   return c;
 }
 
+// Trust in the fan's mean direction on a spheroid or sphere (fan_direction):
+// full above a mean length of kFanTrustTo, none below kFanTrustFrom. The
+// direction of a mean of unit vectors of length |m| turns by ~e / |m| when one
+// blade changes by e: 0.3 / 0.1 = an amplification of 3 / 10 (not fitted).
+constexpr double kFanTrustFrom = 0.1, kFanTrustTo = 0.3;
+
 // The mean direction of OpenSim's "fan" (hybrid method): from each point x
 // of the chord r1-r2 the unit vector to its closest surface point, averaged
 // over the chord (OpenSim sums 298 equally spaced samples; fesarm integrates
@@ -430,6 +436,23 @@ V3<T> fan_direction(const V3<T>& r1, const V3<T>& r2, const V3<double>& s) {
       const double tsv = value_of(ts);
       if (tsv > 0.0 && tsv < 1.0) { sinh_piece(wa, T(0.0)); sinh_piece(T(0.0), wb); }
       else sinh_piece(wa, wb);
+      // fesarm's deviation (issue 22, docs/holzbaur2005.md "Ellipsoid c1"):
+      // blades either side of the medial axis point opposite ways, so where
+      // the chord passes close to the axis their mean nearly cancels and its
+      // direction turns over the ellipsoid's end within micrometres of chord
+      // motion. Below a mean length of kFanTrustTo the direction is blended
+      // (smoothstep in the length, no fan at kFanTrustFrom) towards the
+      // blade at the chord's point nearest the axis, foot / delta: the side
+      // the line passes (the short way round), which changes only where the
+      // line meets the axis, where both sides are mirror images (equal length).
+      const T len = norm(sum);
+      if (value_of(len) < kFanTrustTo) {
+        const V3<T> side = (T(1.0) / delta) * foot;
+        if (value_of(len) <= kFanTrustFrom) return side;
+        const T x = (len - kFanTrustFrom) * (1.0 / (kFanTrustTo - kFanTrustFrom));
+        const T g = x * x * (3.0 - 2.0 * x);
+        return normalized((g / len) * sum + (T(1.0) - g) * side);
+      }
       return normalized(sum);
     }
   }
@@ -493,8 +516,6 @@ V3<T> hybrid_c1(const V3<T>& r1, const V3<T>& r2, const V3<double>& s, int wrap_
   const bool axial = value_of(mu_eff) > kHybridMuFan;
   const bool fan = value_of(mu_eff) < kHybridMuAxial;
   V3<T> c1;
-  double fan_weight = -1.0;  // < 0: the axial estimate alone
-  T w_axial = T(1.0);
   if (axial) c1 = detail::closest_on_ellipsoid(r1 + tk * d, s, k);
   if (fan) {
     const V3<T> v = detail::fan_direction(r1, r2, s);
@@ -502,21 +523,20 @@ V3<T> hybrid_c1(const V3<T>& r1, const V3<T>& r2, const V3<double>& s, int wrap_
     const V3<T> c_fan = detail::closest_on_ellipsoid(0.5 * (r1 + r2) + reach * v, s);
     if (!axial) {
       c1 = c_fan;
-      fan_weight = 1.0;
     } else {
-      w_axial = (mu_eff - kHybridMuFan) * (1.0 / (kHybridMuAxial - kHybridMuFan));
+      const T w_axial = (mu_eff - kHybridMuFan) * (1.0 / (kHybridMuAxial - kHybridMuFan));
       c1 = detail::closest_on_ellipsoid(w_axial * c1 + (1.0 - w_axial) * c_fan, s);
-      fan_weight = 1.0 - value_of(w_axial);
     }
   }
-  if (wrap_sign != 0 && dsign(value_of(c1[wrap_axis])) != wrap_sign) {
-    c1[wrap_axis] = T(0.0) - c1[wrap_axis];
-    if (fan_weight > 0.0) {
-      const T keep = axial ? w_axial : T(0.0);  // 1 - fan weight, carried in T
-      c1[wrap_axis] = keep * c1[wrap_axis];
-      c1 = detail::closest_on_ellipsoid(c1, s);
-    }
-  }
+  // A c1 on the inactive side of a quadrant-constrained ellipsoid is
+  // mirrored across the constraint plane. OpenSim then scales the mirrored
+  // coordinate by the axial weight (a fan-only c1 lands on the plane) and
+  // projects back to the surface; fesarm's deviation (issue 22,
+  // docs/holzbaur2005.md "Ellipsoid c1", fifth session) keeps the plain
+  // mirror: on a thin ellipsoid (delt3hum) that plane contains the long axis,
+  // so the projection's side was decided by a coordinate of micrometres and
+  // c1 jumped between sides (moment arms of metres in the continuity guard).
+  if (wrap_sign != 0 && dsign(value_of(c1[wrap_axis])) != wrap_sign) c1[wrap_axis] = T(0.0) - c1[wrap_axis];
   return c1;
 }
 
