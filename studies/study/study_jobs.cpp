@@ -34,6 +34,9 @@ StudyJobs::StudyJobs(const StudyConfig& cfg, const MuscleRegistry& registry) : c
     arms_.push_back(prepare_arm(cfg.arm, t.perturbation, t.tasks.size()));
     settings_.push_back(trial_settings_for(cfg.trial, t.perturbation));
   }
+  // One build per arm instead of one per movement (~0.7 ms of a ~3.4 ms
+  // Jagodnik movement, bench/RESULTS.md issue 26).
+  for (PreparedArm& a : arms_) share_model(cfg.arm, a, registry);
 }
 
 const std::vector<StudyTask>& StudyJobs::tasks(int set) const {

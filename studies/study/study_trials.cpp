@@ -50,20 +50,32 @@ TrialSettings trial_settings_for(const TrialSettings& base, const ArmPerturbatio
   return t;
 }
 
+namespace {
+
+std::shared_ptr<const Model> build_arm(const StudyArm& arm, const PreparedArm& prepared, std::size_t i,
+                                       const MuscleRegistry& registry) {
+  if (arm.model == "jagodnik2010")
+    return build_model(make_jagodnik2010_arm(prepared.jagodnik.size() == 1 ? prepared.jagodnik[0] : prepared.jagodnik[i],
+                                             registry));
+  return build_model(make_holzbaur2005_spec(prepared.holzbaur, registry, arm.holzbaur.muscle.model,
+                                            arm.holzbaur.muscle.constants));
+}
+
+}  // namespace
+
+void share_model(const StudyArm& arm, PreparedArm& prepared, const MuscleRegistry& registry) {
+  prepared.model = nullptr;
+  if (arm.model != "jagodnik2010" || prepared.jagodnik.size() == 1) prepared.model = build_arm(arm, prepared, 0, registry);
+}
+
 StudyTrial run_study_trial(const StudyArm& arm, const PreparedArm& prepared, const MuscleRegistry& registry,
                            const Eigen::MatrixXd& G, const StudyTask& task, std::size_t i,
                            const TrialSettings& settings, SampleObserver* extra) {
   ExtraMetricsObserver more(task.target_deg * kRadPerDeg, settings.success_band_deg);
   ObserverPair tee(more, extra);
   StudyTrial t;
-  if (arm.model == "jagodnik2010") {
-    const Jagodnik2010ArmOptions& a = prepared.jagodnik.size() == 1 ? prepared.jagodnik[0] : prepared.jagodnik[i];
-    t.outcome = run_trial(registry, a, G, ReachingTask{task.start_deg, task.target_deg}, settings, &tee);
-  } else {
-    const auto model = build_model(make_holzbaur2005_spec(prepared.holzbaur, registry, arm.holzbaur.muscle.model,
-                                                          arm.holzbaur.muscle.constants));
-    t.outcome = run_movement(*model, G, task.start_deg * kRadPerDeg, task.target_deg * kRadPerDeg, settings, &tee);
-  }
+  const std::shared_ptr<const Model> model = prepared.model ? prepared.model : build_arm(arm, prepared, i, registry);
+  t.outcome = run_movement(*model, G, task.start_deg * kRadPerDeg, task.target_deg * kRadPerDeg, settings, &tee);
   t.extra = more.metrics();
   return t;
 }
@@ -71,11 +83,7 @@ StudyTrial run_study_trial(const StudyArm& arm, const PreparedArm& prepared, con
 void record_study_movement(const StudyArm& arm, const PreparedArm& prepared, const MuscleRegistry& registry,
                            const Eigen::MatrixXd& G, const StudyTask& task, const TrialSettings& settings,
                            const std::string& csv_path) {
-  const std::shared_ptr<const Model> model =
-      arm.model == "jagodnik2010"
-          ? build_model(make_jagodnik2010_arm(prepared.jagodnik.front(), registry))
-          : build_model(make_holzbaur2005_spec(prepared.holzbaur, registry, arm.holzbaur.muscle.model,
-                                               arm.holzbaur.muscle.constants));
+  const std::shared_ptr<const Model> model = prepared.model ? prepared.model : build_arm(arm, prepared, 0, registry);
   TrajectoryRecorder rec(*model);
   run_study_trial(arm, prepared, registry, G, task, 0, settings, &rec);
   write_file_atomically(csv_path, to_csv(rec.trajectory()));

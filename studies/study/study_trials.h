@@ -16,10 +16,19 @@ namespace fesarm {
 struct PreparedArm {
   std::vector<Jagodnik2010ArmOptions> jagodnik;
   std::shared_ptr<const HolzbaurArm> holzbaur;
+  // Built once (share_model) when one arm serves every task; null when each
+  // task has an arm of its own (built per movement then). The model is
+  // immutable and building is deterministic, so sharing it across movements
+  // and threads gives the results of one build per movement, bit for bit.
+  std::shared_ptr<const Model> model;
 };
 
 // Throws std::invalid_argument / OsimError if the perturbed arm cannot be built.
 PreparedArm prepare_arm(const StudyArm& arm, const ArmPerturbation& perturbation, std::size_t tasks);
+
+// Builds `prepared.model` if one arm serves every task (the Jagodnik arm
+// without per-task strengths, or the Holzbaur arm); leaves it null otherwise.
+void share_model(const StudyArm& arm, PreparedArm& prepared, const MuscleRegistry& registry);
 
 // Settings of a test's movements (initial state).
 TrialSettings trial_settings_for(const TrialSettings& base, const ArmPerturbation& perturbation);
