@@ -225,11 +225,15 @@ TEST_CASE("SIGTERM ends a long single simulation within seconds, exit 130, no su
       return true;
     };
   };
-  // fesarm simulate: a 600-s movement (tens of seconds of integration).
+  // fesarm simulate: a 600-s movement at rtol 1e-11 (about 2.4 s of
+  // integration since the issue-26 engine work; at rtol 1e-6 it integrates
+  // in under 1 s and the signal came during the output writing), signalled
+  // 0.3 s after the output folder is locked, inside the integration.
   int st = fesarm::test::run_until_then_signal(
       {FESARM_BINARY, "simulate", std::string(FESARM_SOURCE_DIR) + "/configs/reach_example.toml", "--out", out,
-       "--set", "task.duration_s=600"},
-      ready_after([&] { return fs::exists(out + "/.lock"); }, 1.0), SIGTERM, 10000, 3000);
+       "--set", "task.duration_s=600", "--set", "integrator.rtol=1e-11", "--set", "integrator.atol=1e-13",
+       "--set", "integrator.output_interval_s=0.01"},
+      ready_after([&] { return fs::exists(out + "/.lock"); }, 0.3), SIGTERM, 10000, 3000);
   double took = std::chrono::duration<double>(Clock::now() - signalled).count();
   CHECK(WIFEXITED(st));
   CHECK(WEXITSTATUS(st) == 130);
