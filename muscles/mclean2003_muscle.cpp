@@ -71,12 +71,7 @@ double McLean2003Muscle::tendon_force_norm(double lce_norm, double length_m) con
 
 void McLean2003Muscle::derivatives(const double* x, double excitation,
                                    const MusclePathState& path, double* xdot) const {
-  const double a = x[0];
-  const double lce = x[1];
-  xdot[0] = activation_rate(a, excitation);
-  const double c = std::max(a, 0.0) * hill::force_length(lce, k_.fl_width);
-  const double f_see = tendon_force_norm(lce, path.length_m);
-  xdot[1] = hill::solve_fibre_velocity(f_see, c, k_.damping, k_.fv);
+  force_and_derivatives(x, excitation, path, xdot);  // the same state derivatives; the force is not needed
 }
 
 void McLean2003Muscle::residual(const double* x, const double* xdot, double excitation,
