@@ -178,6 +178,16 @@ static std::string range_text(double min, double max, bool min_exclusive) {
   return s.str();
 }
 
+// "unknown value 'cvod' (allowed: cvode, ida); did you mean 'cvode'?"
+static std::string unknown_value_text(const std::string& value, const std::vector<std::string>& allowed) {
+  std::string list;
+  for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+  std::string text = "unknown value '" + value + "' (allowed: " + list + ")";
+  const std::string best = nearest_name(value, allowed, 3);
+  if (!best.empty()) text += "; did you mean '" + best + "'?";
+  return text;
+}
+
 double Config::number(const std::string& key, std::optional<double> fallback, double min,
                       double max, bool min_exclusive) const {
   known_.insert(key);
@@ -232,11 +242,8 @@ std::string Config::string(const std::string& key, std::optional<std::string> fa
   const auto* s = n->as_string();
   if (!s) fail(key, "must be a string");
   v = s->get();
-  if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
-    std::string list;
-    for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-    fail(key, "unknown value (allowed: " + list + ")");
-  }
+  if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), v) == allowed.end())
+    fail(key, unknown_value_text(v, allowed));
   return v;
 }
 
@@ -282,11 +289,8 @@ std::vector<std::string> Config::strings(const std::string& key,
   for (std::size_t i = 0; i < arr->size(); ++i) {
     const auto* v = arr->get(i)->as_string();
     if (!v) fail(key, "element " + std::to_string(i) + " is not a string");
-    if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), v->get()) == allowed.end()) {
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      fail(key, "unknown value '" + std::string(v->get()) + "' (allowed: " + list + ")");
-    }
+    if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), v->get()) == allowed.end())
+      fail(key, "element " + std::to_string(i) + ": " + unknown_value_text(v->get(), allowed));
     out.emplace_back(v->get());
   }
   return out;

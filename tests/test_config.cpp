@@ -123,6 +123,11 @@ TEST_CASE("config errors name the file, the key and the value", "[config][bad-in
 
   e = read_error(std::string(kGains) + "[integrator]\nmethod = \"euler\"\n");
   CHECK_THAT(e, Catch::Contains("'integrator.method'") && Catch::Contains("cvode, ida"));
+  CHECK_THAT(e, !Catch::Contains("did you mean"));  // nothing near "euler"
+
+  e = read_error(std::string(kGains) + "[integrator]\nmethod = \"cvod\"\n");
+  CHECK_THAT(e, Catch::Contains("'integrator.method'") && Catch::Contains("unknown value 'cvod'") &&
+                    Catch::Contains("did you mean 'cvode'?"));
 
   e = read_error("[controller]\ngains = [[1,2],[3]]\n");
   CHECK_THAT(e, Catch::Contains("'controller.gains'") && Catch::Contains("6 rows"));
@@ -210,6 +215,9 @@ TEST_CASE("study config: string-array keys are checked against their allowed val
   };
   CHECK_THAT(error("[study]\ncontrollers = [\"2\", \"12\"]\n"),
              Catch::Contains("'study.controllers'") && Catch::Contains("'12'") && Catch::Contains("24, 16, 2"));
+  CHECK_THAT(error("[evaluation]\ntests = [\"generality\", \"robustnes\"]\n"),
+             Catch::Contains("'evaluation.tests'") && Catch::Contains("element 1: unknown value 'robustnes'") &&
+                 Catch::Contains("did you mean 'robustness'?"));
   CHECK_THAT(error("[study]\ncontrollers = []\n"), Catch::Contains("non-empty"));
   CHECK_THAT(error("[evaluation]\ntests = [\"generality\", 3]\n"),
              Catch::Contains("'evaluation.tests'") && Catch::Contains("element 1"));
