@@ -2,6 +2,7 @@
 // Templated evaluation of the arm's kinematics and muscle paths (scalar T =
 // double, Dual<double, 5> for first derivatives, Dual<Dual<double,5>,5> for
 // second derivatives). Internal to the holzbaur2005 library.
+#include <algorithm>
 #include <array>
 #include <stdexcept>
 #include <type_traits>
@@ -249,8 +250,27 @@ T muscle_length(const HolzbaurArm& arm, int muscle, const Kinematics<T>& k, unsi
     result.fill(WrapCode::NoWrap);
     if (k.X_WT_value.size() != m.wrap_objects.size())
       throw std::logic_error("holzbaur2005: muscle_length needs eval_wrap_frames first");
-    const int max_iter = nw < 2 ? 1 : 8;
+    // attempt 0: OpenSim's passes. attempt 1 (fesarm's rule, issue 22, docs/
+    // holzbaur2005.md "Multi-pass loop"): if they end in a cycle -- the last
+    // pass still changed the length by >= 0.5 mm -- in which an unconstrained
+    // wrap object found another wrap's tangent point inside it, the path is
+    // that of one pass (each PathWrap once, in order). In such a cycle a wrap
+    // is placed against a tangent point that the other wrap, now disengaged,
+    // no longer has (stale), and that point came from a tangent solve from a
+    // point just outside a sphere, whose position moves like the square root
+    // of the clearance: OpenSim's 8th pass is then steep (moment arms of
+    // metres, DELT3 over delt3hum + TMAJ_LAT_PEC_CORBhh, PECM3 over PEC3hum +
+    // PEC23hh); one pass has no stale point.
+    for (int attempt = 0; attempt < 2; ++attempt) {
+    const int max_iter = (nw < 2 || attempt == 1) ? 1 : 8;
+    bool converged = max_iter == 1;
+    if (attempt == 1) {
+      path.erase(std::remove_if(path.begin(), path.end(), [](const PathNode<T>& n) { return n.wrap >= 0; }), path.end());
+      for (int i = 0; i < nw; ++i) order[static_cast<std::size_t>(i)] = i;
+      if (memory) taken.assign(static_cast<std::size_t>(nw), WrapBranch{});
+    }
     double last_length = 1e300;
+    unsigned inside_at_tangent = 0, wrapped_at_tangent = 0;  // per PathWrap, in the last 4 passes
     for (int kk = 0; kk < max_iter; ++kk) {
       for (int oi = 0; oi < nw; ++oi) {
         const int wi = order[static_cast<std::size_t>(oi)];
@@ -294,6 +314,11 @@ T muscle_length(const HolzbaurArm& arm, int muscle, const Kinematics<T>& k, unsi
           const WrapHit<double> h =
               wrap_in_frame(wo, X_WT_value * av, X_WT_value * bv, prev, memory ? &branch : nullptr);
           result[oi] = h.code;
+          if (wo.wrap_sign == 0 && kk >= max_iter - 4 && (a.wrap >= 0 || b.wrap >= 0)) {
+            // a segment ending at another wrap's tangent point: inside this unconstrained object, or wrapped over it
+            if (h.code == WrapCode::InsideRadius) inside_at_tangent |= 1u << wi;
+            if (h.code == WrapCode::Wrapped || h.code == WrapCode::Mandatory) wrapped_at_tangent |= 1u << wi;
+          }
           if (h.code == WrapCode::Mandatory) { best_at = p1; best_branch = branch; found = true; break; }
           if (h.code == WrapCode::Wrapped) {
             const double change = norm(X_TW_value * h.r1 - av) + h.arc_m + norm(bv - X_TW_value * h.r2) - norm(bv - av);
@@ -318,13 +343,15 @@ T muscle_length(const HolzbaurArm& arm, int muscle, const Kinematics<T>& k, unsi
         }
       }
       const double length = segment_length_value(path);
-      if (std::fabs(length - last_length) < 0.0005) break;
+      if (std::fabs(length - last_length) < 0.0005) { converged = true; break; }
       last_length = length;
       if (kk == 0 && nw > 1 && result[0] == WrapCode::NoWrap && result[1] == WrapCode::InsideRadius) {
         order[0] = 1; order[1] = 0;
         for (std::size_t j = 0; j < path.size(); ++j)
           if (path[j].wrap == 0) { path.erase(path.begin() + static_cast<long>(j), path.begin() + static_cast<long>(j) + 2); break; }
       }
+    }
+    if (converged || (inside_at_tangent & wrapped_at_tangent) == 0) break;
     }
   }
   unsigned in_path = 0;

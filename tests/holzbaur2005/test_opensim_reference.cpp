@@ -407,8 +407,8 @@ TEST_CASE("holzbaur2005_random_rows_branch_alternatives", "[.][issue22-branches]
 // constrained wrap switches (OpenSim's legacy rules, kept for fidelity; listed).
 // Checked: no spike in any muscle outside the open set below (before issue 22
 // the midpoint c1 gave DELT3 18.8 m, PECM1 720 m, BIClong 5.2 m). Open, and
-// reported: DELT3 (OpenSim's hybrid c1 on delt3hum: the fan cancels at high elevation), LAT1-3 (constrained cylinders and sphere flip sides: jumps and
-// spikes), PECM1 (one posture, PEC12hum) and PECM3 (PEC3hum); the full issue
+// reported: LAT1-3 (constrained cylinders and sphere flip sides, and cycles of
+// the multi-pass loop among them: jumps and spikes), PECM1 (one posture, PEC12hum) and PECM3 (PEC3hum); the full issue
 // target (no spike anywhere, no inconsistent step) is the hidden
 // [issue22-targets] check at the end (fails today; run by hand).
 namespace {
@@ -520,11 +520,11 @@ GuardResult run_continuity_guard() {
   for (const auto& [m, v] : smooth_jumps)
     std::printf("holzbaur2005 guard: INCONSISTENT %-8s length change vs moment arms without a wrap switch on %d pairs, largest %.3f mm (%s)\n",
                 m.c_str(), v.first, 1e3 * v.second, smooth_jump_at[m].c_str());
-  // DELT3 reopened by OpenSim's hybrid ellipsoid c1 (issue 22, fourth session):
-  // on the thin delt3hum at shoulder elevation >= 110 deg the fan's unit vectors
-  // cancel (mean length ~0.03) and its direction, so c1 and the path, turn
-  // steeply (up to 16.7 m moment arms at 223 of 10^4 postures; docs).
-  const std::vector<std::string> open = {"DELT3", "LAT1", "LAT2", "LAT3", "PECM1", "PECM3"};
+  // DELT3 closed again (issue 22, sixth session): its last spikes (2 postures,
+  // up to 9.9 m) were cycles of the multi-pass loop over delt3hum and
+  // TMAJ_LAT_PEC_CORBhh, not the ellipsoid c1; fesarm's cycle rule
+  // (arm_eval.h, muscle_length) takes one pass there (docs/holzbaur2005.md).
+  const std::vector<std::string> open = {"LAT1", "LAT2", "LAT3", "PECM1", "PECM3"};
   int closed_spikes = 0;
   for (const auto& [m, v] : spikes)
     if (std::find(open.begin(), open.end(), m) == open.end()) closed_spikes += v.first;
@@ -544,6 +544,38 @@ const GuardResult& continuity_guard() {
 TEST_CASE("holzbaur2005_continuity_guard_over_the_range_of_motion", "[holzbaur2005][wrap][slow]") {
   CHECK(continuity_guard().closed_spikes == 0);
   CHECK(continuity_guard().switches > 0);
+}
+
+// The multi-pass loop's cycle rule (issue 22, sixth session; arm_eval.h
+// muscle_length): at the two guard postures where DELT3 had moment arms of
+// 2.0 and 9.9 m (OpenSim's 8 passes over delt3hum and TMAJ_LAT_PEC_CORBhh end
+// in a cycle whose last state wraps delt3hum from a stale sphere tangent
+// point), the moment arms are bounded and equal -dL/dq by central differences.
+TEST_CASE("holzbaur2005_multipass_cycle_takes_one_pass", "[holzbaur2005][wrap]") {
+  fesarm::HolzbaurArmOptions o;
+  o.osim_path = fesarm::holzbaur2005_default_osim_path();
+  const auto arm = fesarm::HolzbaurArm::load(o);
+  auto data = fesarm::make_holzbaur_data(*arm);
+  const int i = arm->muscle_index("DELT3");
+  REQUIRE(i >= 0);
+  const double postures[2][5] = {
+      {2.1747869000265583, 2.6024065381129144, 0.1730664932858518, 0.35137784167763725, 0.4262496745881304},
+      {1.5552401162989375, 2.5334264753772442, -1.1894489285913119, 1.9560107305691636, -1.3662983107654156}};
+  for (const auto& p : postures) {
+    Eigen::VectorXd q(5);
+    for (int j = 0; j < 5; ++j) q[j] = p[j];
+    fesarm::compute_muscle_geometry(*arm, data, q);
+    const Eigen::VectorXd R = data.moment_arm_m.row(i).transpose();
+    for (int j = 0; j < 5; ++j) {
+      Eigen::VectorXd qp = q, qm = q;
+      qp[j] += 1e-6;
+      qm[j] -= 1e-6;
+      const double fd = -(fesarm::muscle_lengths_m(*arm, data, qp)[i] - fesarm::muscle_lengths_m(*arm, data, qm)[i]) / 2e-6;
+      INFO("dof " << j << " R " << R[j] << " fd " << fd);
+      CHECK(std::fabs(R[j]) < 0.15);
+      CHECK(std::fabs(R[j] - fd) < 2e-6);
+    }
+  }
 }
 
 TEST_CASE("holzbaur2005_continuity_guard_full_issue_22_target", "[.][issue22-targets]") {
