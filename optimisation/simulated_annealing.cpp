@@ -1,11 +1,13 @@
 #include "optimisation/simulated_annealing.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <queue>
 #include <stdexcept>
 #include <vector>
 
@@ -190,30 +192,22 @@ Eigen::VectorXd propose(const Bounds& b, const SimulatedAnnealingSettings& s, Sa
   return xp;
 }
 
-// The bookkeeping after the trial xp = propose(...) was evaluated to fp:
-// acceptance, loop position, step lengths, end of temperature. Returns true
-// if it completed a temperature; *accepted tells whether xp was taken.
-bool conclude(double fp, const Eigen::VectorXd& xp, const Bounds& b, const SimulatedAnnealingSettings& s,
-              SaState& st, bool* accepted) {
+// The bookkeeping once the fate of the trial xp = propose(...) is known
+// (accepted, with its counted value fp): best point, loop position, step
+// lengths, end of temperature. Returns true if it completed a temperature.
+// `known_f` false is the speculation tree's hypothetical acceptance: f' is
+// not known yet, so the best point is left alone (the tree never uses a
+// state that depends on it).
+bool advance(bool accept, double fp, const Eigen::VectorXd& xp, const Bounds& b,
+             const SimulatedAnnealingSettings& s, SaState& st, bool known_f = true) {
   const int n = b.dimension();
   const int h = st.h;
-  bool accept;
-  if (std::isfinite(fp) && fp <= st.f) {
-    accept = true;
-  } else {
-    // Metropolis criterion for an uphill move, exp(-(f' - f)/T).
-    const double pp = draw01(st, s, 2);
-    const double p = std::isfinite(fp) ? std::exp(-(fp - st.f) / st.t) : 0.0;
-    accept = pp < p;
-  }
-  fp = count_evaluation(fp, st);
-  *accepted = accept;
   if (accept) {
     st.x = xp;
     st.f = fp;
     ++st.accepted;
     ++st.nacp[static_cast<std::size_t>(h)];
-    if (fp < st.fopt) {
+    if (known_f && fp < st.fopt) {
       st.xopt = xp;
       st.fopt = fp;
     }
@@ -239,20 +233,112 @@ bool conclude(double fp, const Eigen::VectorXd& xp, const Bounds& b, const Simul
   return true;
 }
 
-// The next trial points as the sequential algorithm would make them if every
-// one of them were rejected: at most `k`, none past the end of the run or
-// max_evaluations. Their evaluation at once is the speculation; the first
-// acceptance makes the rest void.
-std::vector<Eigen::VectorXd> speculate(const Bounds& b, const SimulatedAnnealingSettings& s, const SaState& st,
-                                       long k) {
-  std::vector<Eigen::VectorXd> points;
-  SaState spec = st;
-  bool accepted = false;
-  while (static_cast<long>(points.size()) < k && !spec.finished) {
-    points.push_back(propose(b, s, spec));
-    conclude(std::numeric_limits<double>::infinity(), points.back(), b, s, spec, &accepted);
+// The bookkeeping after the trial xp = propose(...) was evaluated to fp:
+// acceptance, then advance(). Returns true if it completed a temperature;
+// *accepted tells whether xp was taken.
+bool conclude(double fp, const Eigen::VectorXd& xp, const Bounds& b, const SimulatedAnnealingSettings& s,
+              SaState& st, bool* accepted) {
+  bool accept;
+  if (std::isfinite(fp) && fp <= st.f) {
+    accept = true;
+  } else {
+    // Metropolis criterion for an uphill move, exp(-(f' - f)/T).
+    const double pp = draw01(st, s, 2);
+    const double p = std::isfinite(fp) ? std::exp(-(fp - st.f) / st.t) : 0.0;
+    accept = pp < p;
   }
-  return points;
+  fp = count_evaluation(fp, st);
+  *accepted = accept;
+  return advance(accept, fp, xp, b, s, st);
+}
+
+// One round of speculation: the trial points to evaluate at once, as nodes
+// of the accept/reject tree. Node 0 is the next trial from the current
+// state; a node's children are the next trial after its own was rejected
+// (child[0]) or accepted (child[1]), -1 where not evaluated this round.
+struct SpeculationNode {
+  SaState st;               // the state before this node's trial, its point proposed
+  bool f_unknown = false;   // an accepted trial earlier in the round: f and the best point unknown
+  Eigen::VectorXd point;
+  double probability = 1.0; // of lying on the realised path, by the round's model
+  long depth = 0;
+  int child[2] = {-1, -1};
+};
+
+// The child of `parent` after its trial is rejected or accepted, if the
+// sequential state there is known without the round's values: not past the
+// end of the run, and no restart from the best point (end of a temperature)
+// after a hypothetical acceptance. A rejection is conclude() with f' = inf
+// (the Metropolis uniform is keyed by the trial, so nothing else changes);
+// an acceptance sets x = the parent's point with f unknown.
+bool speculation_child(const SpeculationNode& parent, bool accept, const Bounds& b,
+                       const SimulatedAnnealingSettings& s, SpeculationNode* child) {
+  child->st = parent.st;
+  child->f_unknown = parent.f_unknown || accept;
+  child->depth = parent.depth + 1;
+  bool temperature_done;
+  if (accept) {
+    count_evaluation(0.0, child->st);
+    temperature_done = advance(true, std::numeric_limits<double>::quiet_NaN(), parent.point, b, s, child->st,
+                               /*known_f=*/false);
+  } else {
+    bool accepted = false;
+    temperature_done = conclude(std::numeric_limits<double>::infinity(), parent.point, b, s, child->st, &accepted);
+  }
+  if (child->st.finished || (temperature_done && child->f_unknown)) return false;
+  child->point = propose(b, s, child->st);
+  return true;
+}
+
+// The run's acceptance ratio so far (Laplace's rule, within [0.05, 0.95]):
+// the model of the tree's path probabilities. Any value gives the same
+// result; only the share of discarded evaluations depends on it.
+double acceptance_estimate(const SaState& st) {
+  const double trials = static_cast<double>(std::max(0L, st.evaluations - 1));
+  return std::clamp((static_cast<double>(st.accepted) + 1.0) / (trials + 2.0), 0.05, 0.95);
+}
+
+// The nodes to evaluate this round: at most `budget`, none at depth >=
+// `max_depth` (max_evaluations). Tree mode takes them best-first by path
+// probability (ties: the earlier offered, i.e. shallower and rejection
+// first); the set is a subtree containing node 0, since a child is never
+// more probable than its parent. Linear mode takes the all-rejected chain.
+std::vector<SpeculationNode> speculate(const Bounds& b, const SimulatedAnnealingSettings& s, const SaState& st,
+                                       long budget, long max_depth) {
+  std::vector<SpeculationNode> nodes(1);
+  nodes[0].st = st;
+  nodes[0].point = propose(b, s, nodes[0].st);
+  const double p = acceptance_estimate(st);
+  const bool tree = s.speculation_mode == SaSpeculationMode::tree;
+  struct Candidate {
+    double probability;
+    long order;
+    int parent, branch;
+    bool operator<(const Candidate& o) const {  // std::priority_queue pops the largest
+      return probability != o.probability ? probability < o.probability : order > o.order;
+    }
+  };
+  std::priority_queue<Candidate> frontier;
+  long offered = 0;
+  auto offer_children = [&](int i) {
+    const SpeculationNode& node = nodes[static_cast<std::size_t>(i)];
+    if (node.depth + 1 >= max_depth) return;
+    frontier.push({node.probability * (1.0 - p), offered++, i, 0});
+    if (tree) frontier.push({node.probability * p, offered++, i, 1});
+  };
+  offer_children(0);
+  while (static_cast<long>(nodes.size()) < budget && !frontier.empty()) {
+    const Candidate c = frontier.top();
+    frontier.pop();
+    SpeculationNode child;
+    child.probability = c.probability;
+    if (!speculation_child(nodes[static_cast<std::size_t>(c.parent)], c.branch == 1, b, s, &child)) continue;
+    nodes.push_back(std::move(child));
+    const int i = static_cast<int>(nodes.size()) - 1;
+    nodes[static_cast<std::size_t>(c.parent)].child[c.branch] = i;
+    offer_children(i);
+  }
+  return nodes;
 }
 
 bool same_bits(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
@@ -309,6 +395,14 @@ SaRandomStream sa_random_stream_from_string(const std::string& name) {
   for (SaRandomStream r : {SaRandomStream::counter, SaRandomStream::mt19937_64})
     if (to_string(r) == name) return r;
   throw std::invalid_argument("unknown SA random stream '" + name + "' (expected counter or mt19937_64)");
+}
+
+std::string to_string(SaSpeculationMode mode) { return mode == SaSpeculationMode::tree ? "tree" : "linear"; }
+
+SaSpeculationMode sa_speculation_mode_from_string(const std::string& name) {
+  for (SaSpeculationMode m : {SaSpeculationMode::tree, SaSpeculationMode::linear})
+    if (to_string(m) == name) return m;
+  throw std::invalid_argument("unknown SA speculation mode '" + name + "' (expected tree or linear)");
 }
 
 long sa_temperature_count(double t0, double rt, double t_min) {
@@ -414,6 +508,7 @@ SimulatedAnnealingResult simulated_annealing_batch(const BatchObjective& fn, con
   auto last_write = start;
   const long evaluations_at_start = st.evaluations;
   long objective_calls = 0;  // this session, discarded speculative trials included
+  long rounds = 0;           // calls of fn this session
   auto write = [&]() {
     if (path.empty()) return;
     write_file_atomically(path, checkpoint_text(st, fingerprint));
@@ -423,6 +518,7 @@ SimulatedAnnealingResult simulated_annealing_batch(const BatchObjective& fn, con
     SimulatedAnnealingResult r = make_result(st, reason, resumed, st.evaluations - evaluations_at_start,
                                              seconds_since(start));
     r.session_objective_calls = objective_calls;
+    r.session_rounds = rounds;
     return r;
   };
   if (st.finished) return result(st.finish_reason);
@@ -430,6 +526,7 @@ SimulatedAnnealingResult simulated_annealing_batch(const BatchObjective& fn, con
   auto evaluate_batch = [&](const std::vector<Eigen::VectorXd>& xs) {
     std::vector<double> f = fn(xs);
     objective_calls += static_cast<long>(xs.size());
+    ++rounds;
     if (f.size() != xs.size())
       throw std::runtime_error("simulated annealing: the batch objective returned " + std::to_string(f.size()) +
                                " values for " + std::to_string(xs.size()) + " points");
@@ -476,12 +573,15 @@ SimulatedAnnealingResult simulated_annealing_batch(const BatchObjective& fn, con
     // counts as interrupted: the state from before them is checkpointed, so
     // the resumed run redoes them and still ends bit-identical.
     std::vector<Eigen::VectorXd> points;
+    std::vector<SpeculationNode> tree;
     if (!st.initialised) {
       points.push_back(st.x);
     } else {
-      long k = s.speculation;
-      if (s.max_evaluations > 0) k = std::min(k, s.max_evaluations - st.evaluations);
-      points = speculate(bounds, s, st, k);
+      const long max_depth = s.max_evaluations > 0 ? s.max_evaluations - st.evaluations
+                                                   : std::numeric_limits<long>::max();
+      tree = speculate(bounds, s, st, s.speculation, max_depth);
+      points.reserve(tree.size());
+      for (const auto& node : tree) points.push_back(node.point);
     }
     std::vector<double> values;
     try {
@@ -499,15 +599,17 @@ SimulatedAnnealingResult simulated_annealing_batch(const BatchObjective& fn, con
       st.initialised = true;
       continue;
     }
-    // Take the trials in order, exactly as the sequential algorithm; the
-    // evaluations after the first acceptance are discarded.
-    for (std::size_t i = 0; i < points.size(); ++i) {
+    // Walk the realised path exactly as the sequential algorithm, one trial
+    // at a time, while its next node was evaluated; the evaluations off the
+    // path are discarded.
+    for (int i = 0; i >= 0;) {
+      const SpeculationNode& node = tree[static_cast<std::size_t>(i)];
       const Eigen::VectorXd xp = propose(bounds, s, st);
-      if (!same_bits(xp, points[i]))
+      if (!same_bits(xp, node.point))
         throw std::logic_error("simulated annealing: speculative trial " + std::to_string(i) +
                                " differs from the sequential one");
       bool accepted = false;
-      const bool temperature_done = conclude(values[i], xp, bounds, s, st, &accepted);
+      const bool temperature_done = conclude(values[static_cast<std::size_t>(i)], xp, bounds, s, st, &accepted);
       if (temperature_done && s.progress) report_progress();
       if (st.finished) {
         write();
@@ -519,7 +621,7 @@ SimulatedAnnealingResult simulated_annealing_batch(const BatchObjective& fn, con
       } else if (s.checkpoint.every_s > 0.0 && seconds_since(last_write) >= s.checkpoint.every_s) {
         write();
       }
-      if (accepted) break;
+      i = node.child[accepted ? 1 : 0];
     }
   }
 }

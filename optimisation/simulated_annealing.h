@@ -41,8 +41,19 @@
 // takes them in order and discards the evaluations after the first
 // acceptance: the trajectory, the result and the checkpoints are those of
 // the sequential algorithm, bit for bit, for every k. Corana's step control
-// holds the acceptance ratio near 0.4-0.6, so a batch of k yields on average
-// (1 - (1-p)^k)/p <= 1/p ~ 2 trials (bench/RESULTS.md).
+// holds the acceptance ratio near 0.4-0.6, so such a linear batch of k yields
+// on average (1 - (1-p)^k)/p <= 1/p ~ 2 trials (bench/RESULTS.md).
+//
+// Tree speculation (the default): a trial's point depends only on its index
+// and on the point it starts from, and that point only on which earlier
+// trials were accepted. The round therefore evaluates the k nodes of the
+// accept/reject tree most likely to lie on the realised path (path
+// probability p^accepted (1-p)^rejected, p the run's acceptance ratio so
+// far), then walks the realised path and takes every evaluated node on it.
+// The tree never continues an "accepted" branch across the end of a
+// temperature (the restart point there is the best f, still unknown), nor
+// past the end of the run or max_evaluations. With p ~ 0.5 a round yields
+// about log2(k + 1) trials instead of <= 2 (docs/optimisation.md).
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -72,6 +83,14 @@ std::string to_string(SaRandomStream stream);
 // "counter" or "mt19937_64"; throws std::invalid_argument otherwise.
 SaRandomStream sa_random_stream_from_string(const std::string& name);
 
+enum class SaSpeculationMode {
+  tree,    // the most probable nodes of the accept/reject tree; the default
+  linear,  // the next k trials as if all were rejected (issue 27's first form)
+};
+std::string to_string(SaSpeculationMode mode);
+// "tree" or "linear"; throws std::invalid_argument otherwise.
+SaSpeculationMode sa_speculation_mode_from_string(const std::string& name);
+
 struct SimulatedAnnealingSettings {
   int ns = 20;                  // NS, sweeps between step-length adjustments (Corana: 20)
   int nt = 5;                   // NT, step adjustments per temperature; NS NT = 100 sweeps (Jagodnik)
@@ -92,6 +111,8 @@ struct SimulatedAnnealingSettings {
   // Trial points evaluated at once by simulated_annealing_batch (k >= 1; > 1
   // needs the counter stream). Not fingerprinted: the result is the same for every k.
   int speculation = 1;
+  // Which k trial points (see above). Not fingerprinted: the result is the same for both.
+  SaSpeculationMode speculation_mode = SaSpeculationMode::tree;
   long max_evaluations = 0;     // 0: no limit. Not part of the fingerprint: a run stopped
                                 // by it can be resumed with a larger limit.
   std::string problem_name;     // free text (one line) identifying the objective; fingerprinted
@@ -112,6 +133,7 @@ struct SimulatedAnnealingResult : OptimisationResult {
   long accepted = 0;             // accepted trials (Goffe's NACC)
   long out_of_bounds = 0;        // trials redrawn inside the bounds (Goffe's NOBDS)
   long session_objective_calls = 0;  // points evaluated this session, discarded speculative trials included
+  long session_rounds = 0;           // calls of the batch objective this session (f(x0) included)
 };
 
 // Minimise f over `bounds` from x0 (inside the bounds). The first

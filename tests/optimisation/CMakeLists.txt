@@ -4,4 +4,5 @@ fesarm_add_test(test_optimisation
   test_simulated_annealing.cpp
   test_cmaes.cpp
   test_counter_random.cpp
-  test_sa_speculation.cpp)
+  test_sa_speculation.cpp
+  test_sa_speculation_tree.cpp)

@@ -98,12 +98,13 @@ TEST_CASE("SA speculation: every k gives the trajectory of k = 1, bit for bit", 
   require_same(sequential, simulated_annealing(rastrigin, b, x0, s));
 }
 
-TEST_CASE("SA speculation: useful trials per round follow the acceptance ratio", "[optimisation][sa][speculation]") {
+TEST_CASE("SA linear speculation: useful trials per round follow the acceptance ratio", "[optimisation][sa][speculation]") {
   // With acceptance ratio p, a round of k trials yields (1 - (1-p)^k)/p used
   // evaluations on average (geometric until the first acceptance). Corana's
   // step control keeps p near 0.4-0.6, so speculation gives about 2x.
   SimulatedAnnealingSettings s = schedule();
   s.speculation = 16;
+  s.speculation_mode = SaSpeculationMode::linear;
   std::vector<Eigen::VectorXd> points;
   std::vector<std::size_t> batches;
   const auto r = simulated_annealing_batch(recording(rastrigin, points, batches), box(3, -5.12, 5.12),
