@@ -14,6 +14,9 @@ SimulatedAnnealingSettings read_sa_settings(const Config& c) {
   // docs/optimisation.md "Random streams": counter (Philox, the default since
   // issue 27, same result for any speculation depth) or fesarm 0.1.0's mt19937_64.
   sa.random_stream = sa_random_stream_from_string(c.string("sa.random_stream", "counter", {"counter", "mt19937_64"}));
+  // Which trial points a speculative round evaluates (sa.speculation of them):
+  // "tree" (the default) or "linear"; the result is the same for both.
+  sa.speculation_mode = sa_speculation_mode_from_string(c.string("sa.speculation_mode", "tree", {"tree", "linear"}));
   return sa;
 }
 

@@ -159,6 +159,8 @@ TEST_CASE("study config: unknown key and bad values exit 2 naming file, key and 
   CHECK_THAT(err, Catch::Contains("test_tasks.count"));
   CHECK(run_study_text(std::string(kSmall) + "[training]\nkind = \"listed\"\nstart_deg = [[20, 20]]\ntarget_deg = [[80, 80], [20, 80]]\n", err) == 2);
   CHECK_THAT(err, Catch::Contains("training.target_deg"));
+  CHECK(run_study_text(std::string(kSmall) + "[sa]\nspeculation_mode = \"bushy\"\n", err) == 2);
+  CHECK_THAT(err, Catch::Contains("bad.toml") && Catch::Contains("sa.speculation_mode") && Catch::Contains("bushy"));
 }
 
 TEST_CASE("study config: a controller's own run keys and the run order are validated naming key and value",
