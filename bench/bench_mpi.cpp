@@ -9,7 +9,8 @@
 //     real message sizes (28 doubles in, 45 out per job): the per-evaluation
 //     cost of going through the ranks;
 //   - the serial part on rank 0 per evaluation: SA's own bookkeeping
-//     (propose, speculate, conclude; 24 parameters, k = 1 and 8) and the
+//     (propose, speculate, conclude; 24 parameters, linear k = 1 and 8, tree
+//     k = 8, 21 and 64) and the
 //     decoding and pooling of 12 trial outcomes;
 //   - per-movement thread CPU of the 12 training movements (mean, max), on rank 0.
 #include "bench/bench_clock.h"
@@ -18,6 +19,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <utility>
 #include <vector>
 
 #include "optimisation/process_group.h"
@@ -121,20 +123,28 @@ int main(int argc, char** argv) {
                 1e6 * seconds_since(t0) / reps);
     const int n = 24;
     const Bounds b{Eigen::VectorXd::Constant(n, -2.0), Eigen::VectorXd::Constant(n, 2.0)};
-    for (int k : {1, 8}) {
+    const std::pair<SaSpeculationMode, int> rounds[] = {{SaSpeculationMode::linear, 1}, {SaSpeculationMode::linear, 8},
+                                                        {SaSpeculationMode::tree, 8}, {SaSpeculationMode::tree, 21},
+                                                        {SaSpeculationMode::tree, 64}};
+    for (const auto& [mode, k] : rounds) {
       SimulatedAnnealingSettings s;
       s.speculation = k;
+      s.speculation_mode = mode;
       s.max_evaluations = 200000;
       const auto batch = [](const std::vector<Eigen::VectorXd>& xs) {
         std::vector<double> f;
         for (const auto& x : xs) f.push_back(x.squaredNorm());
         return f;
       };
-      t0 = Clock::now();
+      const double cpu_start = thread_cpu_s();  // thread CPU: the machine may be shared
       const auto r = simulated_annealing_batch(batch, b, Eigen::VectorXd::Constant(n, 1.0), s);
-      std::printf("| SA bookkeeping per used evaluation, 24 parameters, k = %d, us (%ld objective calls per %ld used) | %d | %d | %.2f |\n",
-                  k, r.session_objective_calls, r.evaluations, group->size(), threads,
-                  1e6 * seconds_since(t0) / r.evaluations);
+      const double wall = thread_cpu_s() - cpu_start;
+      std::printf("| SA bookkeeping (thread CPU), 24 parameters, %s k = %d: us per used evaluation; per evaluated point "
+                  "(%ld evaluated, %ld used, %.2f per round) | %d | %d | %.2f; %.2f |\n",
+                  to_string(mode).c_str(), k, r.session_objective_calls, r.evaluations,
+                  static_cast<double>(r.evaluations) / static_cast<double>(r.session_rounds), group->size(), threads,
+                  1e6 * wall / static_cast<double>(r.evaluations),
+                  1e6 * wall / static_cast<double>(r.session_objective_calls));
     }
   }
 

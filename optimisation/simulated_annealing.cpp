@@ -305,7 +305,9 @@ double acceptance_estimate(const SaState& st) {
 // more probable than its parent. Linear mode takes the all-rejected chain.
 std::vector<SpeculationNode> speculate(const Bounds& b, const SimulatedAnnealingSettings& s, const SaState& st,
                                        long budget, long max_depth) {
-  std::vector<SpeculationNode> nodes(1);
+  std::vector<SpeculationNode> nodes;
+  nodes.reserve(static_cast<std::size_t>(std::min(budget, 1L << 16)));
+  nodes.emplace_back();
   nodes[0].st = st;
   nodes[0].point = propose(b, s, nodes[0].st);
   const double p = acceptance_estimate(st);
@@ -330,10 +332,13 @@ std::vector<SpeculationNode> speculate(const Bounds& b, const SimulatedAnnealing
   while (static_cast<long>(nodes.size()) < budget && !frontier.empty()) {
     const Candidate c = frontier.top();
     frontier.pop();
-    SpeculationNode child;
+    nodes.emplace_back();
+    SpeculationNode& child = nodes.back();
     child.probability = c.probability;
-    if (!speculation_child(nodes[static_cast<std::size_t>(c.parent)], c.branch == 1, b, s, &child)) continue;
-    nodes.push_back(std::move(child));
+    if (!speculation_child(nodes[static_cast<std::size_t>(c.parent)], c.branch == 1, b, s, &child)) {
+      nodes.pop_back();
+      continue;
+    }
     const int i = static_cast<int>(nodes.size()) - 1;
     nodes[static_cast<std::size_t>(c.parent)].child[c.branch] = i;
     offer_children(i);

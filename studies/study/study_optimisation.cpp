@@ -52,10 +52,20 @@ OptimisationRun run_optimisation(const OptimisationRunSpec& spec, BatchEvaluator
   std::filesystem::create_directories(std::filesystem::path(spec.checkpoint_path).parent_path());
   const Bounds bounds{spec.lower, spec.upper};
   OptimisationResult res;
-  if (spec.method == "sa")
-    res = simulated_annealing_batch(cost, bounds, spec.start, common(spec.sa));
-  else
+  if (spec.method == "sa") {
+    const SimulatedAnnealingResult sa = simulated_annealing_batch(cost, bounds, spec.start, common(spec.sa));
+    res = sa;
+    // What speculation bought (bench/RESULTS.md "Tree speculation"): trials
+    // used per round of sa.speculation points.
+    if (sa.session_rounds > 0)
+      std::fprintf(stderr, "   SA speculation %s %d: %ld rounds, %ld points evaluated, %ld used (%.3f per round), acceptance %.4f\n",
+                   to_string(spec.sa.speculation_mode).c_str(), spec.sa.speculation, sa.session_rounds,
+                   sa.session_objective_calls, sa.session_evaluations,
+                   static_cast<double>(sa.session_evaluations) / static_cast<double>(sa.session_rounds),
+                   sa.evaluations > 1 ? static_cast<double>(sa.accepted) / static_cast<double>(sa.evaluations - 1) : 0.0);
+  } else {
     res = cmaes(cost, bounds, spec.start, common(spec.cmaes));
+  }
   r.parameters = res.x;
   r.gains = gains(spec.layout, res.x);
   r.cost = res.f;
