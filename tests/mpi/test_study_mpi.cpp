@@ -123,7 +123,8 @@ TEST_CASE("MPI: 2 ranks with 1 and 2 threads give the outputs of one process", "
 TEST_CASE("MPI: 3 ranks with 1 and 2 threads give the outputs of one process", "[mpi]") {
   if (!have_mpi()) return;
   const std::string dir = setup();
-  REQUIRE(run(dir, dir + "/r3t1", Run{3, 1, 5}) == 0);
+  // Both speculation modes (tree is the default): the same outputs.
+  REQUIRE(run(dir, dir + "/r3t1", Run{3, 1, 5, " --set sa.speculation_mode=linear"}) == 0);
   require_same_outputs(dir + "/reference", dir + "/r3t1");
   REQUIRE(run(dir, dir + "/r3t2", Run{3, 2, 3}) == 0);
   require_same_outputs(dir + "/reference", dir + "/r3t2");
