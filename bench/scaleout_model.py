@@ -133,5 +133,6 @@ w_best = max(range(12, 12 * 8192 + 1, 12), key=lambda w: sa_rate(w, min(a.thread
 rate_best, k_best = sa_rate(w_best, min(a.threads, w_best))
 print(f"- unlimited cores: {evals[24] / rate_best / 60:.1f} min (the 24-parameter run: {evals[24]} evaluations; "
       f"its best is {w_best} cores, k = {k_best}, {used(k_best):.2f} used per round of "
-      f"{1e3 * round_s(k_best, w_best, min(a.threads, w_best)):.2f} ms; beyond that the rank count's "
-      f"communication and rank 0's per-point work outgrow the log-slow gain in E(k))")
+      f"{1e3 * round_s(k_best, w_best, min(a.threads, w_best)):.2f} ms; beyond that "
+      + ("the rank count's communication and rank 0's per-point work outgrow the log-slow gain in E(k))"
+         if a.speculation == "tree" else f"E(k) stays below 1/p = {1 / a.p:.2f} while communication grows)"))

@@ -14,42 +14,16 @@
 #include "optimisation/cmaes.h"
 #include "optimisation/simulated_annealing.h"
 #include "optimisation/test_functions.h"
+#include "sa_speculation_support.h"
 #include "temp_path.h"
 
 using namespace fesarm;
 using Catch::Matchers::Contains;
+using fesarm::test::box;
+using fesarm::test::require_same;
+using fesarm::test::same_bits;
 
 namespace {
-
-Bounds box(int n, double lo, double hi) {
-  return {Eigen::VectorXd::Constant(n, lo), Eigen::VectorXd::Constant(n, hi)};
-}
-
-SimulatedAnnealingSettings schedule() {
-  SimulatedAnnealingSettings s;
-  s.ns = 4;
-  s.nt = 3;
-  s.rt = 0.7;
-  s.initial_temperature = 10.0;
-  s.min_temperature = 1e-4;
-  s.seed = 17;
-  return s;
-}
-
-bool same_bits(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
-}
-
-void require_same(const SimulatedAnnealingResult& a, const SimulatedAnnealingResult& b) {
-  REQUIRE(same_bits(a.x, b.x));
-  REQUIRE(std::memcmp(&a.f, &b.f, sizeof a.f) == 0);
-  REQUIRE(a.evaluations == b.evaluations);
-  REQUIRE(a.accepted == b.accepted);
-  REQUIRE(a.out_of_bounds == b.out_of_bounds);
-  REQUIRE(a.steps == b.steps);
-  REQUIRE(same_bits(a.step_lengths, b.step_lengths));
-  REQUIRE(a.temperature == b.temperature);
-}
 
 // A batch objective that records every point it was asked for.
 BatchObjective recording(Objective f, std::vector<Eigen::VectorXd>& asked, std::vector<std::size_t>& batch_sizes) {
@@ -69,7 +43,7 @@ BatchObjective recording(Objective f, std::vector<Eigen::VectorXd>& asked, std::
 TEST_CASE("SA speculation: every k gives the trajectory of k = 1, bit for bit", "[optimisation][sa][speculation]") {
   const Bounds b = box(3, -5.12, 5.12);
   const Eigen::Vector3d x0(4.0, -3.5, 2.0);
-  SimulatedAnnealingSettings s = schedule();
+  SimulatedAnnealingSettings s = fesarm::test::speculation_schedule();
   std::vector<Eigen::VectorXd> seq_points;
   std::vector<std::size_t> seq_batches;
   const auto sequential = simulated_annealing_batch(recording(rastrigin, seq_points, seq_batches), b, x0, s);
@@ -102,7 +76,7 @@ TEST_CASE("SA linear speculation: useful trials per round follow the acceptance 
   // With acceptance ratio p, a round of k trials yields (1 - (1-p)^k)/p used
   // evaluations on average (geometric until the first acceptance). Corana's
   // step control keeps p near 0.4-0.6, so speculation gives about 2x.
-  SimulatedAnnealingSettings s = schedule();
+  SimulatedAnnealingSettings s = fesarm::test::speculation_schedule();
   s.speculation = 16;
   s.speculation_mode = SaSpeculationMode::linear;
   std::vector<Eigen::VectorXd> points;
@@ -121,7 +95,7 @@ TEST_CASE("SA speculation: a checkpoint written with one k resumes with another,
           "[optimisation][sa][speculation]") {
   const Bounds b = box(2, -10, 10);
   const Eigen::Vector2d x0(2.354471, -0.319186);
-  SimulatedAnnealingSettings s = schedule();
+  SimulatedAnnealingSettings s = fesarm::test::speculation_schedule();
   const auto straight = simulated_annealing(judge, b, x0, s);
   const std::string path = fesarm::test::temp_path("speculation.ckpt");
   s.checkpoint.path = path;
@@ -147,7 +121,7 @@ TEST_CASE("SA: the mt19937_64 stream of fesarm before issue 27 stays available, 
           "[optimisation][sa][speculation]") {
   const Bounds b = box(2, -10, 10);
   const Eigen::Vector2d x0(2.354471, -0.319186);
-  SimulatedAnnealingSettings s = schedule();
+  SimulatedAnnealingSettings s = fesarm::test::speculation_schedule();
   s.random_stream = SaRandomStream::mt19937_64;
   const auto mt = simulated_annealing(judge, b, x0, s);
   s.random_stream = SaRandomStream::counter;

@@ -16,44 +16,16 @@
 #include "optimisation/cmaes.h"
 #include "optimisation/simulated_annealing.h"
 #include "optimisation/test_functions.h"
+#include "sa_speculation_support.h"
 #include "temp_path.h"
 
 using namespace fesarm;
 using Catch::Matchers::Contains;
+using fesarm::test::box;
+using fesarm::test::require_same;
+using fesarm::test::same_bits;
 
 namespace {
-
-Bounds box(int n, double lo, double hi) {
-  return {Eigen::VectorXd::Constant(n, lo), Eigen::VectorXd::Constant(n, hi)};
-}
-
-SimulatedAnnealingSettings schedule() {
-  SimulatedAnnealingSettings s;
-  s.ns = 4;
-  s.nt = 3;
-  s.rt = 0.7;
-  s.initial_temperature = 10.0;
-  s.min_temperature = 1e-4;
-  s.seed = 17;
-  return s;
-}
-
-bool same_bits(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
-}
-
-void require_same(const SimulatedAnnealingResult& a, const SimulatedAnnealingResult& b) {
-  REQUIRE(same_bits(a.x, b.x));
-  REQUIRE(std::memcmp(&a.f, &b.f, sizeof a.f) == 0);
-  REQUIRE(a.evaluations == b.evaluations);
-  REQUIRE(a.nonfinite_evaluations == b.nonfinite_evaluations);
-  REQUIRE(a.accepted == b.accepted);
-  REQUIRE(a.out_of_bounds == b.out_of_bounds);
-  REQUIRE(a.steps == b.steps);
-  REQUIRE(a.stop_reason == b.stop_reason);
-  REQUIRE(same_bits(a.step_lengths, b.step_lengths));
-  REQUIRE(a.temperature == b.temperature);
-}
 
 // Rastrigin with a hole: NaN for x_0 > 3.5 (non-finite trials are rejected,
 // also while speculating).
@@ -140,7 +112,7 @@ TEST_CASE("SA tree speculation: every budget gives the run of one trial at a tim
   for (const auto& c : cases)
   for (std::uint64_t seed : {17, 5, 2}) {
     INFO(c.name << ", seed " << seed);
-    SimulatedAnnealingSettings s = schedule();
+    SimulatedAnnealingSettings s = fesarm::test::speculation_schedule();
     s.seed = seed;
     s.stop_rule = c.rule;
     s.eps = 1e-3;
@@ -178,7 +150,7 @@ TEST_CASE("SA tree speculation: every budget gives the run of one trial at a tim
 TEST_CASE("SA tree speculation: 1 and 2 threads, the same run", "[optimisation][sa][speculation]") {
   const Bounds b = box(4, -5.12, 5.12);
   const Eigen::Vector4d x0(3.0, -3.5, 2.0, 1.0);
-  SimulatedAnnealingSettings s = schedule();
+  SimulatedAnnealingSettings s = fesarm::test::speculation_schedule();
   const auto sequential = simulated_annealing(rastrigin, b, x0, s);
   for (int threads : {1, 2})
     for (int budget : {4, 13}) {
@@ -191,7 +163,7 @@ TEST_CASE("SA tree speculation: 1 and 2 threads, the same run", "[optimisation][
 TEST_CASE("SA tree speculation: trials per round as the tree model predicts", "[optimisation][sa][speculation]") {
   // Best-first by p^a (1-p)^r with p ~ 0.5 is nearly a complete binary tree:
   // ~log2(b + 1) trials per round against (1 - (1-p)^b)/p <= 2 for the chain.
-  SimulatedAnnealingSettings s = schedule();
+  SimulatedAnnealingSettings s = fesarm::test::speculation_schedule();
   s.ns = 10;
   s.nt = 5;
   for (int budget : {4, 16, 64}) {
@@ -214,7 +186,7 @@ TEST_CASE("SA tree speculation: checkpoints and resume across budgets and modes,
           "[optimisation][sa][speculation]") {
   const Bounds b = box(2, -10, 10);
   const Eigen::Vector2d x0(2.354471, -0.319186);
-  SimulatedAnnealingSettings s = schedule();
+  SimulatedAnnealingSettings s = fesarm::test::speculation_schedule();
   const auto straight = simulated_annealing(judge, b, x0, s);
   const std::string path = fesarm::test::temp_path("tree.ckpt");
   s.checkpoint.path = path;
