@@ -16,6 +16,8 @@ add_library(fesarm_optimisation STATIC
   counter_random.cpp
   progress.cpp
   checkpoint.cpp
+  sa_step.cpp
+  sa_speculation.cpp
   simulated_annealing.cpp
   cmaes.cpp
   test_functions.cpp)

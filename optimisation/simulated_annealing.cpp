@@ -1,23 +1,24 @@
 #include "optimisation/simulated_annealing.h"
 
-#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <limits>
-#include <queue>
 #include <stdexcept>
 #include <vector>
 
 #include "engine/atomic_file.h"
-#include "optimisation/counter_random.h"
 #include "optimisation/random.h"
+#include "optimisation/sa_speculation.h"
+#include "optimisation/sa_step.h"
 
 namespace fesarm {
 
 namespace {
+
+using namespace sa_detail;
 
 constexpr const char* kAlgorithm = "simulated_annealing";
 using Clock = std::chrono::steady_clock;
@@ -26,22 +27,6 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-// The complete state of a run between two evaluations. Everything the
-// continuation depends on is here, and all of it goes into the checkpoint.
-struct SaState {
-  Rng rng;
-  bool initialised = false;        // f(x0) evaluated
-  bool finished = false;           // a stop rule of the algorithm fired
-  StopReason finish_reason = StopReason::min_temperature;
-  double t = 0.0;                  // temperature in use
-  long temperatures_done = 0;
-  int m = 0, j = 0, h = 0;         // position of the next trial: NT loop, NS loop, coordinate
-  Eigen::VectorXd x, xopt, vm;
-  double f = 0.0, fopt = 0.0;
-  std::vector<double> fstar;       // final f of the last NEPS temperatures (Goffe FSTAR)
-  std::vector<long long> nacp;     // accepted trials per coordinate since the last VM update
-  long evaluations = 0, accepted = 0, out_of_bounds = 0, nonfinite = 0;
-};
 
 Fingerprint make_fingerprint(const Bounds& b, const Eigen::VectorXd& x0, const Eigen::VectorXd& vm0,
                              const SimulatedAnnealingSettings& s) {
@@ -134,217 +119,6 @@ SaState read_checkpoint(const CheckpointReader& r, int n, int neps) {
   return st;
 }
 
-double count_evaluation(double v, SaState& st) {
-  ++st.evaluations;
-  if (!std::isfinite(v)) {
-    ++st.nonfinite;
-    v = std::numeric_limits<double>::infinity();
-  }
-  return v;
-}
-
-// Draw `which` (0: the step, 1: the redraw of an out-of-bounds trial, 2: the
-// Metropolis uniform) of the trial about to be evaluated. The counter stream
-// keys it by (seed, trial index = evaluations so far), so the draws of a
-// trial do not depend on those before it; mt19937_64 draws in sequence.
-double draw01(SaState& st, const SimulatedAnnealingSettings& s, std::uint32_t which) {
-  if (s.random_stream == SaRandomStream::counter)
-    return counter_uniform01(s.seed, static_cast<std::uint64_t>(st.evaluations), which);
-  return uniform01(st.rng);
-}
-// End of one temperature: Goffe's stop test, T <- RT T, restart from the best.
-void end_temperature(SaState& st, const SimulatedAnnealingSettings& s) {
-  const int neps = s.neps;
-  st.fstar[0] = st.f;
-  // Goffe (SIMANN, minimisation): quit if f - fopt <= EPS and |f - fstar_i| <= EPS
-  // for all i. Written so that NaN differences (inf - inf) never quit.
-  bool quit = st.f - st.fopt <= s.eps;
-  for (int i = 0; i < neps; ++i)
-    if (!(std::fabs(st.f - st.fstar[i]) <= s.eps)) quit = false;
-  ++st.temperatures_done;
-  if (quit && s.stop_rule != SaStopRule::min_temperature) {
-    st.finished = true;
-    st.finish_reason = StopReason::goffe_eps;
-    st.x = st.xopt;
-    st.f = st.fopt;
-    return;
-  }
-  st.t = s.rt * st.t;
-  for (int i = neps - 1; i >= 1; --i) st.fstar[i] = st.fstar[i - 1];
-  st.f = st.fopt;
-  st.x = st.xopt;
-  if (s.stop_rule != SaStopRule::goffe_eps && st.t < s.min_temperature) {
-    st.finished = true;
-    st.finish_reason = StopReason::min_temperature;
-  }
-}
-
-// The trial point at the current position: x with coordinate h moved by
-// U(-1, 1) VM_h, redrawn inside the bounds if outside.
-Eigen::VectorXd propose(const Bounds& b, const SimulatedAnnealingSettings& s, SaState& st) {
-  const int h = st.h;
-  Eigen::VectorXd xp = st.x;
-  xp[h] = st.x[h] + (2.0 * draw01(st, s, 0) - 1.0) * st.vm[h];  // Goffe: RANMAR()*2 - 1
-  if (xp[h] < b.lower[h] || xp[h] > b.upper[h]) {
-    xp[h] = b.lower[h] + (b.upper[h] - b.lower[h]) * draw01(st, s, 1);
-    ++st.out_of_bounds;
-  }
-  return xp;
-}
-
-// The bookkeeping once the fate of the trial xp = propose(...) is known
-// (accepted, with its counted value fp): best point, loop position, step
-// lengths, end of temperature. Returns true if it completed a temperature.
-// `known_f` false is the speculation tree's hypothetical acceptance: f' is
-// not known yet, so the best point is left alone (the tree never uses a
-// state that depends on it).
-bool advance(bool accept, double fp, const Eigen::VectorXd& xp, const Bounds& b,
-             const SimulatedAnnealingSettings& s, SaState& st, bool known_f = true) {
-  const int n = b.dimension();
-  const int h = st.h;
-  if (accept) {
-    st.x = xp;
-    st.f = fp;
-    ++st.accepted;
-    ++st.nacp[static_cast<std::size_t>(h)];
-    if (known_f && fp < st.fopt) {
-      st.xopt = xp;
-      st.fopt = fp;
-    }
-  }
-  // Advance the loop position (h over coordinates, j over NS, m over NT).
-  if (++st.h < n) return false;
-  st.h = 0;
-  if (++st.j < s.ns) return false;
-  st.j = 0;
-  // Step-length adjustment (Corana et al. 1987 eq. 2; Goffe's VM <= UB - LB).
-  for (int i = 0; i < n; ++i) {
-    const double ratio = static_cast<double>(st.nacp[static_cast<std::size_t>(i)]) / s.ns;
-    if (ratio > 0.6)
-      st.vm[i] = st.vm[i] * (1.0 + s.step_adjust_c * (ratio - 0.6) / 0.4);
-    else if (ratio < 0.4)
-      st.vm[i] = st.vm[i] / (1.0 + s.step_adjust_c * ((0.4 - ratio) / 0.4));
-    if (st.vm[i] > b.upper[i] - b.lower[i]) st.vm[i] = b.upper[i] - b.lower[i];
-    st.nacp[static_cast<std::size_t>(i)] = 0;
-  }
-  if (++st.m < s.nt) return false;
-  st.m = 0;
-  end_temperature(st, s);
-  return true;
-}
-
-// The bookkeeping after the trial xp = propose(...) was evaluated to fp:
-// acceptance, then advance(). Returns true if it completed a temperature;
-// *accepted tells whether xp was taken.
-bool conclude(double fp, const Eigen::VectorXd& xp, const Bounds& b, const SimulatedAnnealingSettings& s,
-              SaState& st, bool* accepted) {
-  bool accept;
-  if (std::isfinite(fp) && fp <= st.f) {
-    accept = true;
-  } else {
-    // Metropolis criterion for an uphill move, exp(-(f' - f)/T).
-    const double pp = draw01(st, s, 2);
-    const double p = std::isfinite(fp) ? std::exp(-(fp - st.f) / st.t) : 0.0;
-    accept = pp < p;
-  }
-  fp = count_evaluation(fp, st);
-  *accepted = accept;
-  return advance(accept, fp, xp, b, s, st);
-}
-
-// One round of speculation: the trial points to evaluate at once, as nodes
-// of the accept/reject tree. Node 0 is the next trial from the current
-// state; a node's children are the next trial after its own was rejected
-// (child[0]) or accepted (child[1]), -1 where not evaluated this round.
-struct SpeculationNode {
-  SaState st;               // the state before this node's trial, its point proposed
-  bool f_unknown = false;   // an accepted trial earlier in the round: f and the best point unknown
-  Eigen::VectorXd point;
-  double probability = 1.0; // of lying on the realised path, by the round's model
-  long depth = 0;
-  int child[2] = {-1, -1};
-};
-
-// The child of `parent` after its trial is rejected or accepted, if the
-// sequential state there is known without the round's values: not past the
-// end of the run, and no restart from the best point (end of a temperature)
-// after a hypothetical acceptance. A rejection is conclude() with f' = inf
-// (the Metropolis uniform is keyed by the trial, so nothing else changes);
-// an acceptance sets x = the parent's point with f unknown.
-bool speculation_child(const SpeculationNode& parent, bool accept, const Bounds& b,
-                       const SimulatedAnnealingSettings& s, SpeculationNode* child) {
-  child->st = parent.st;
-  child->f_unknown = parent.f_unknown || accept;
-  child->depth = parent.depth + 1;
-  bool temperature_done;
-  if (accept) {
-    count_evaluation(0.0, child->st);
-    temperature_done = advance(true, std::numeric_limits<double>::quiet_NaN(), parent.point, b, s, child->st,
-                               /*known_f=*/false);
-  } else {
-    bool accepted = false;
-    temperature_done = conclude(std::numeric_limits<double>::infinity(), parent.point, b, s, child->st, &accepted);
-  }
-  if (child->st.finished || (temperature_done && child->f_unknown)) return false;
-  child->point = propose(b, s, child->st);
-  return true;
-}
-
-// The run's acceptance ratio so far (Laplace's rule, within [0.05, 0.95]):
-// the model of the tree's path probabilities. Any value gives the same
-// result; only the share of discarded evaluations depends on it.
-double acceptance_estimate(const SaState& st) {
-  const double trials = static_cast<double>(std::max(0L, st.evaluations - 1));
-  return std::clamp((static_cast<double>(st.accepted) + 1.0) / (trials + 2.0), 0.05, 0.95);
-}
-
-// The nodes to evaluate this round: at most `budget`, none at depth >=
-// `max_depth` (max_evaluations). Tree mode takes them best-first by path
-// probability (ties: the earlier offered, i.e. shallower and rejection
-// first); the set is a subtree containing node 0, since a child is never
-// more probable than its parent. Linear mode takes the all-rejected chain.
-std::vector<SpeculationNode> speculate(const Bounds& b, const SimulatedAnnealingSettings& s, const SaState& st,
-                                       long budget, long max_depth) {
-  std::vector<SpeculationNode> nodes;
-  nodes.reserve(static_cast<std::size_t>(std::min(budget, 1L << 16)));
-  nodes.emplace_back();
-  nodes[0].st = st;
-  nodes[0].point = propose(b, s, nodes[0].st);
-  const double p = acceptance_estimate(st);
-  const bool tree = s.speculation_mode == SaSpeculationMode::tree;
-  struct Candidate {
-    double probability;
-    long order;
-    int parent, branch;
-    bool operator<(const Candidate& o) const {  // std::priority_queue pops the largest
-      return probability != o.probability ? probability < o.probability : order > o.order;
-    }
-  };
-  std::priority_queue<Candidate> frontier;
-  long offered = 0;
-  auto offer_children = [&](int i) {
-    const SpeculationNode& node = nodes[static_cast<std::size_t>(i)];
-    if (node.depth + 1 >= max_depth) return;
-    frontier.push({node.probability * (1.0 - p), offered++, i, 0});
-    if (tree) frontier.push({node.probability * p, offered++, i, 1});
-  };
-  offer_children(0);
-  while (static_cast<long>(nodes.size()) < budget && !frontier.empty()) {
-    const Candidate c = frontier.top();
-    frontier.pop();
-    nodes.emplace_back();
-    SpeculationNode& child = nodes.back();
-    child.probability = c.probability;
-    if (!speculation_child(nodes[static_cast<std::size_t>(c.parent)], c.branch == 1, b, s, &child)) {
-      nodes.pop_back();
-      continue;
-    }
-    const int i = static_cast<int>(nodes.size()) - 1;
-    nodes[static_cast<std::size_t>(c.parent)].child[c.branch] = i;
-    offer_children(i);
-  }
-  return nodes;
-}
 
 bool same_bits(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   if (a.size() != b.size()) return false;
