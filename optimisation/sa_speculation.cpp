@@ -46,7 +46,7 @@ double acceptance_estimate(const SaState& st) {
 std::vector<SpeculationNode> speculate(const Bounds& b, const SimulatedAnnealingSettings& s, const SaState& st,
                                        long budget, long max_depth) {
   std::vector<SpeculationNode> nodes;
-  nodes.reserve(static_cast<std::size_t>(std::min(budget, 1L << 16)));
+  nodes.reserve(static_cast<std::size_t>(std::min(budget, 4096L)));  // no moves of the states while it grows
   nodes.emplace_back();
   nodes[0].st = st;
   nodes[0].point = propose(b, s, nodes[0].st);
