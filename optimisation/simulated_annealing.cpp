@@ -10,12 +10,15 @@
 #include <vector>
 
 #include "engine/atomic_file.h"
-#include "optimisation/counter_random.h"
 #include "optimisation/random.h"
+#include "optimisation/sa_speculation.h"
+#include "optimisation/sa_step.h"
 
 namespace fesarm {
 
 namespace {
+
+using namespace sa_detail;
 
 constexpr const char* kAlgorithm = "simulated_annealing";
 using Clock = std::chrono::steady_clock;
@@ -24,22 +27,6 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-// The complete state of a run between two evaluations. Everything the
-// continuation depends on is here, and all of it goes into the checkpoint.
-struct SaState {
-  Rng rng;
-  bool initialised = false;        // f(x0) evaluated
-  bool finished = false;           // a stop rule of the algorithm fired
-  StopReason finish_reason = StopReason::min_temperature;
-  double t = 0.0;                  // temperature in use
-  long temperatures_done = 0;
-  int m = 0, j = 0, h = 0;         // position of the next trial: NT loop, NS loop, coordinate
-  Eigen::VectorXd x, xopt, vm;
-  double f = 0.0, fopt = 0.0;
-  std::vector<double> fstar;       // final f of the last NEPS temperatures (Goffe FSTAR)
-  std::vector<long long> nacp;     // accepted trials per coordinate since the last VM update
-  long evaluations = 0, accepted = 0, out_of_bounds = 0, nonfinite = 0;
-};
 
 Fingerprint make_fingerprint(const Bounds& b, const Eigen::VectorXd& x0, const Eigen::VectorXd& vm0,
                              const SimulatedAnnealingSettings& s) {
@@ -132,128 +119,6 @@ SaState read_checkpoint(const CheckpointReader& r, int n, int neps) {
   return st;
 }
 
-double count_evaluation(double v, SaState& st) {
-  ++st.evaluations;
-  if (!std::isfinite(v)) {
-    ++st.nonfinite;
-    v = std::numeric_limits<double>::infinity();
-  }
-  return v;
-}
-
-// Draw `which` (0: the step, 1: the redraw of an out-of-bounds trial, 2: the
-// Metropolis uniform) of the trial about to be evaluated. The counter stream
-// keys it by (seed, trial index = evaluations so far), so the draws of a
-// trial do not depend on those before it; mt19937_64 draws in sequence.
-double draw01(SaState& st, const SimulatedAnnealingSettings& s, std::uint32_t which) {
-  if (s.random_stream == SaRandomStream::counter)
-    return counter_uniform01(s.seed, static_cast<std::uint64_t>(st.evaluations), which);
-  return uniform01(st.rng);
-}
-// End of one temperature: Goffe's stop test, T <- RT T, restart from the best.
-void end_temperature(SaState& st, const SimulatedAnnealingSettings& s) {
-  const int neps = s.neps;
-  st.fstar[0] = st.f;
-  // Goffe (SIMANN, minimisation): quit if f - fopt <= EPS and |f - fstar_i| <= EPS
-  // for all i. Written so that NaN differences (inf - inf) never quit.
-  bool quit = st.f - st.fopt <= s.eps;
-  for (int i = 0; i < neps; ++i)
-    if (!(std::fabs(st.f - st.fstar[i]) <= s.eps)) quit = false;
-  ++st.temperatures_done;
-  if (quit && s.stop_rule != SaStopRule::min_temperature) {
-    st.finished = true;
-    st.finish_reason = StopReason::goffe_eps;
-    st.x = st.xopt;
-    st.f = st.fopt;
-    return;
-  }
-  st.t = s.rt * st.t;
-  for (int i = neps - 1; i >= 1; --i) st.fstar[i] = st.fstar[i - 1];
-  st.f = st.fopt;
-  st.x = st.xopt;
-  if (s.stop_rule != SaStopRule::goffe_eps && st.t < s.min_temperature) {
-    st.finished = true;
-    st.finish_reason = StopReason::min_temperature;
-  }
-}
-
-// The trial point at the current position: x with coordinate h moved by
-// U(-1, 1) VM_h, redrawn inside the bounds if outside.
-Eigen::VectorXd propose(const Bounds& b, const SimulatedAnnealingSettings& s, SaState& st) {
-  const int h = st.h;
-  Eigen::VectorXd xp = st.x;
-  xp[h] = st.x[h] + (2.0 * draw01(st, s, 0) - 1.0) * st.vm[h];  // Goffe: RANMAR()*2 - 1
-  if (xp[h] < b.lower[h] || xp[h] > b.upper[h]) {
-    xp[h] = b.lower[h] + (b.upper[h] - b.lower[h]) * draw01(st, s, 1);
-    ++st.out_of_bounds;
-  }
-  return xp;
-}
-
-// The bookkeeping after the trial xp = propose(...) was evaluated to fp:
-// acceptance, loop position, step lengths, end of temperature. Returns true
-// if it completed a temperature; *accepted tells whether xp was taken.
-bool conclude(double fp, const Eigen::VectorXd& xp, const Bounds& b, const SimulatedAnnealingSettings& s,
-              SaState& st, bool* accepted) {
-  const int n = b.dimension();
-  const int h = st.h;
-  bool accept;
-  if (std::isfinite(fp) && fp <= st.f) {
-    accept = true;
-  } else {
-    // Metropolis criterion for an uphill move, exp(-(f' - f)/T).
-    const double pp = draw01(st, s, 2);
-    const double p = std::isfinite(fp) ? std::exp(-(fp - st.f) / st.t) : 0.0;
-    accept = pp < p;
-  }
-  fp = count_evaluation(fp, st);
-  *accepted = accept;
-  if (accept) {
-    st.x = xp;
-    st.f = fp;
-    ++st.accepted;
-    ++st.nacp[static_cast<std::size_t>(h)];
-    if (fp < st.fopt) {
-      st.xopt = xp;
-      st.fopt = fp;
-    }
-  }
-  // Advance the loop position (h over coordinates, j over NS, m over NT).
-  if (++st.h < n) return false;
-  st.h = 0;
-  if (++st.j < s.ns) return false;
-  st.j = 0;
-  // Step-length adjustment (Corana et al. 1987 eq. 2; Goffe's VM <= UB - LB).
-  for (int i = 0; i < n; ++i) {
-    const double ratio = static_cast<double>(st.nacp[static_cast<std::size_t>(i)]) / s.ns;
-    if (ratio > 0.6)
-      st.vm[i] = st.vm[i] * (1.0 + s.step_adjust_c * (ratio - 0.6) / 0.4);
-    else if (ratio < 0.4)
-      st.vm[i] = st.vm[i] / (1.0 + s.step_adjust_c * ((0.4 - ratio) / 0.4));
-    if (st.vm[i] > b.upper[i] - b.lower[i]) st.vm[i] = b.upper[i] - b.lower[i];
-    st.nacp[static_cast<std::size_t>(i)] = 0;
-  }
-  if (++st.m < s.nt) return false;
-  st.m = 0;
-  end_temperature(st, s);
-  return true;
-}
-
-// The next trial points as the sequential algorithm would make them if every
-// one of them were rejected: at most `k`, none past the end of the run or
-// max_evaluations. Their evaluation at once is the speculation; the first
-// acceptance makes the rest void.
-std::vector<Eigen::VectorXd> speculate(const Bounds& b, const SimulatedAnnealingSettings& s, const SaState& st,
-                                       long k) {
-  std::vector<Eigen::VectorXd> points;
-  SaState spec = st;
-  bool accepted = false;
-  while (static_cast<long>(points.size()) < k && !spec.finished) {
-    points.push_back(propose(b, s, spec));
-    conclude(std::numeric_limits<double>::infinity(), points.back(), b, s, spec, &accepted);
-  }
-  return points;
-}
 
 bool same_bits(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   if (a.size() != b.size()) return false;
@@ -309,6 +174,14 @@ SaRandomStream sa_random_stream_from_string(const std::string& name) {
   for (SaRandomStream r : {SaRandomStream::counter, SaRandomStream::mt19937_64})
     if (to_string(r) == name) return r;
   throw std::invalid_argument("unknown SA random stream '" + name + "' (expected counter or mt19937_64)");
+}
+
+std::string to_string(SaSpeculationMode mode) { return mode == SaSpeculationMode::tree ? "tree" : "linear"; }
+
+SaSpeculationMode sa_speculation_mode_from_string(const std::string& name) {
+  for (SaSpeculationMode m : {SaSpeculationMode::tree, SaSpeculationMode::linear})
+    if (to_string(m) == name) return m;
+  throw std::invalid_argument("unknown SA speculation mode '" + name + "' (expected tree or linear)");
 }
 
 long sa_temperature_count(double t0, double rt, double t_min) {
@@ -414,6 +287,7 @@ SimulatedAnnealingResult simulated_annealing_batch(const BatchObjective& fn, con
   auto last_write = start;
   const long evaluations_at_start = st.evaluations;
   long objective_calls = 0;  // this session, discarded speculative trials included
+  long rounds = 0;           // calls of fn this session
   auto write = [&]() {
     if (path.empty()) return;
     write_file_atomically(path, checkpoint_text(st, fingerprint));
@@ -423,6 +297,7 @@ SimulatedAnnealingResult simulated_annealing_batch(const BatchObjective& fn, con
     SimulatedAnnealingResult r = make_result(st, reason, resumed, st.evaluations - evaluations_at_start,
                                              seconds_since(start));
     r.session_objective_calls = objective_calls;
+    r.session_rounds = rounds;
     return r;
   };
   if (st.finished) return result(st.finish_reason);
@@ -430,6 +305,7 @@ SimulatedAnnealingResult simulated_annealing_batch(const BatchObjective& fn, con
   auto evaluate_batch = [&](const std::vector<Eigen::VectorXd>& xs) {
     std::vector<double> f = fn(xs);
     objective_calls += static_cast<long>(xs.size());
+    ++rounds;
     if (f.size() != xs.size())
       throw std::runtime_error("simulated annealing: the batch objective returned " + std::to_string(f.size()) +
                                " values for " + std::to_string(xs.size()) + " points");
@@ -476,12 +352,15 @@ SimulatedAnnealingResult simulated_annealing_batch(const BatchObjective& fn, con
     // counts as interrupted: the state from before them is checkpointed, so
     // the resumed run redoes them and still ends bit-identical.
     std::vector<Eigen::VectorXd> points;
+    std::vector<SpeculationNode> tree;
     if (!st.initialised) {
       points.push_back(st.x);
     } else {
-      long k = s.speculation;
-      if (s.max_evaluations > 0) k = std::min(k, s.max_evaluations - st.evaluations);
-      points = speculate(bounds, s, st, k);
+      const long max_depth = s.max_evaluations > 0 ? s.max_evaluations - st.evaluations
+                                                   : std::numeric_limits<long>::max();
+      tree = speculate(bounds, s, st, s.speculation, max_depth);
+      points.reserve(tree.size());
+      for (const auto& node : tree) points.push_back(node.point);
     }
     std::vector<double> values;
     try {
@@ -499,15 +378,17 @@ SimulatedAnnealingResult simulated_annealing_batch(const BatchObjective& fn, con
       st.initialised = true;
       continue;
     }
-    // Take the trials in order, exactly as the sequential algorithm; the
-    // evaluations after the first acceptance are discarded.
-    for (std::size_t i = 0; i < points.size(); ++i) {
+    // Walk the realised path exactly as the sequential algorithm, one trial
+    // at a time, while its next node was evaluated; the evaluations off the
+    // path are discarded.
+    for (int i = 0; i >= 0;) {
+      const SpeculationNode& node = tree[static_cast<std::size_t>(i)];
       const Eigen::VectorXd xp = propose(bounds, s, st);
-      if (!same_bits(xp, points[i]))
+      if (!same_bits(xp, node.point))
         throw std::logic_error("simulated annealing: speculative trial " + std::to_string(i) +
                                " differs from the sequential one");
       bool accepted = false;
-      const bool temperature_done = conclude(values[i], xp, bounds, s, st, &accepted);
+      const bool temperature_done = conclude(values[static_cast<std::size_t>(i)], xp, bounds, s, st, &accepted);
       if (temperature_done && s.progress) report_progress();
       if (st.finished) {
         write();
@@ -519,7 +400,7 @@ SimulatedAnnealingResult simulated_annealing_batch(const BatchObjective& fn, con
       } else if (s.checkpoint.every_s > 0.0 && seconds_since(last_write) >= s.checkpoint.every_s) {
         write();
       }
-      if (accepted) break;
+      i = node.child[accepted ? 1 : 0];
     }
   }
 }
