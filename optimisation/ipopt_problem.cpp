@@ -1,10 +1,14 @@
 #include "optimisation/ipopt_problem.h"
+#include "optimisation/dense_ma27.h"
 
 #include <algorithm>
 #include <mutex>
 #include <cmath>
 #include <stdexcept>
 
+#include <dlfcn.h>
+
+#include <coin/HSLLoader.h>
 #include <coin/IpIpoptApplication.hpp>
 #include <coin/IpIpoptData.hpp>
 #include <coin/IpTNLP.hpp>
@@ -78,7 +82,43 @@ class DenseTnlp : public Ipopt::TNLP {
   const IpoptProblem& p_;
 };
 
+// Hands fesarm's dense solver to Ipopt's MA27 interface (once per process;
+// Ipopt keeps the four pointers in its linear-solver loader, which then never
+// dlopen()s an HSL library) and checks that the MA27 entry points Ipopt's
+// interface calls are that loader's own forwarding functions: a real HSL
+// library linked into the process would take precedence over them by symbol
+// interposition, and is refused here rather than silently used.
+void install_dense_ma27() {
+  static std::once_flag once;
+  static std::string error;  // guards the library's registry: written once, under the once_flag
+  std::call_once(once, [] {
+    LSL_setMA27(fesarm_dense_ma27ad, fesarm_dense_ma27bd, fesarm_dense_ma27cd, fesarm_dense_ma27id);
+    Dl_info loader{}, callee{};
+    void* const ma27bd = dlsym(RTLD_DEFAULT, "ma27bd_");
+    if (!LSL_isMA27available())
+      error = "Ipopt's linear-solver loader did not accept the dense solver (LSL_isMA27available() is false)";
+    else if (!ma27bd || !dladdr(reinterpret_cast<void*>(&LSL_setMA27), &loader) || !dladdr(ma27bd, &callee) ||
+             loader.dli_fbase != callee.dli_fbase)
+      error = std::string("ipopt.linear_solver = \"dense\": the MA27 routine ma27bd_ that Ipopt calls is defined in ") +
+              (ma27bd && callee.dli_fname ? callee.dli_fname : "no loaded library") +
+              ", not in Ipopt's own loader (" + (loader.dli_fname ? loader.dli_fname : "?") +
+              "): another MA27 would run; use ipopt.linear_solver = \"mumps\" or unlink that library";
+  });
+  if (!error.empty()) throw std::runtime_error(error);
+}
+
 }  // namespace
+
+std::string ipopt_linear_solver_name(IpoptLinearSolver s) {
+  return s == IpoptLinearSolver::dense ? "dense" : "mumps";
+}
+
+bool parse_ipopt_linear_solver(const std::string& name, IpoptLinearSolver& out) {
+  if (name == "dense") out = IpoptLinearSolver::dense;
+  else if (name == "mumps") out = IpoptLinearSolver::mumps;
+  else return false;
+  return true;
+}
 
 std::string ipopt_status_name(int s) {
   switch (s) {
@@ -112,6 +152,7 @@ IpoptOutcome solve_with_ipopt(const IpoptProblem& problem, const IpoptSettings& 
   // Debian's Ipopt 3.11 uses MUMPS, which is not thread-safe (concurrent
   // solves abort in DMUMPS_LOAD_INIT): solves are serialised process-wide.
   // This is the one piece of shared state, and it guards a library's.
+  if (settings.linear_solver == IpoptLinearSolver::dense) install_dense_ma27();
   static std::mutex mumps_mutex;
   std::lock_guard<std::mutex> lock(mumps_mutex);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
@@ -122,7 +163,15 @@ IpoptOutcome solve_with_ipopt(const IpoptProblem& problem, const IpoptSettings& 
   app->Options()->SetNumericValue("max_cpu_time", settings.max_cpu_time_s);
   app->Options()->SetStringValue("hessian_approximation", "limited-memory");
   app->Options()->SetStringValue("sb", "yes");  // no banner
+  if (settings.linear_solver == IpoptLinearSolver::dense) {
+    app->Options()->SetStringValue("linear_solver", "ma27");            // its interface, fesarm's solver
+    app->Options()->SetStringValue("linear_system_scaling", "none");    // MC19 is HSL's; the solver scales itself
+    app->Options()->SetStringValue("ma27_ignore_singularity", "no");    // singular -> Ipopt's perturbation
+  } else {
+    app->Options()->SetStringValue("linear_solver", "mumps");
+  }
   IpoptOutcome out;
+  out.linear_solver = ipopt_linear_solver_name(settings.linear_solver);
   if (app->Initialize() != Ipopt::Solve_Succeeded) {
     out.status = Ipopt::Invalid_Option;
     out.status_name = ipopt_status_name(out.status);
@@ -131,6 +180,7 @@ IpoptOutcome solve_with_ipopt(const IpoptProblem& problem, const IpoptSettings& 
   Ipopt::SmartPtr<DenseTnlp> nlp = new DenseTnlp(problem);
   const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
   out = nlp->out_;
+  out.linear_solver = ipopt_linear_solver_name(settings.linear_solver);
   out.status = static_cast<int>(st);
   out.status_name = ipopt_status_name(out.status);
   out.success = st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level;

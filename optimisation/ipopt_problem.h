@@ -4,6 +4,9 @@
 // outcome carries Ipopt's own return status so that failures are reported,
 // never mistaken for results. Thread-safe: solves are serialised (MUMPS,
 // the linear solver of Debian's Ipopt, is not reentrant).
+// Linear solver of the KKT systems: `dense` (default) is fesarm's own
+// Bunch-Kaufman LDL^T (optimisation/dense_ma27.h) handed to Ipopt's MA27
+// interface; `mumps` is the MUMPS that Debian's Ipopt is built with.
 //   minimise f(x)  s.t.  g_l <= g(x) <= g_u,  x_l <= x <= x_u
 #include <functional>
 #include <string>
@@ -20,12 +23,19 @@ struct IpoptProblem {
   std::function<Eigen::MatrixXd(const Eigen::VectorXd&)> jac_g;  // m x n dense
 };
 
+enum class IpoptLinearSolver { dense, mumps };
+
+// "dense" / "mumps"; parse: false for another name.
+std::string ipopt_linear_solver_name(IpoptLinearSolver s);
+bool parse_ipopt_linear_solver(const std::string& name, IpoptLinearSolver& out);
+
 struct IpoptSettings {
   double tol = 1e-8;
   double constr_viol_tol = 1e-8;
   int max_iter = 500;
   int print_level = 0;
   double max_cpu_time_s = 60.0;
+  IpoptLinearSolver linear_solver = IpoptLinearSolver::dense;
 };
 
 struct IpoptOutcome {
@@ -36,6 +46,7 @@ struct IpoptOutcome {
   double objective = 0;
   int iterations = 0;
   double max_constraint_violation = 0;
+  std::string linear_solver;    // the one that ran: "dense" or "mumps" 
 };
 
 IpoptOutcome solve_with_ipopt(const IpoptProblem& problem, const IpoptSettings& settings = {});

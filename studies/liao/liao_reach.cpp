@@ -24,8 +24,9 @@ void range_bounds(const HolzbaurArm& arm, double lo2, double hi2, Eigen::VectorX
   hi(1) = std::min(hi(1), hi2);
 }
 
-IpoptSettings posture_ipopt() {
+IpoptSettings posture_ipopt(const LiaoTask& task) {
   IpoptSettings s;
+  s.linear_solver = task.linear_solver;
   s.tol = 1e-12;
   s.constr_viol_tol = 1e-12;
   s.max_iter = 200;
@@ -66,7 +67,7 @@ PostureSolution liao_solve_posture_in_ranges(const HolzbaurArm& arm, HolzbaurDat
     J.row(3) = palm_normal_jacobian(arm, data, x).row(1);
     return J;
   };
-  const IpoptOutcome out = solve_with_ipopt(prob, posture_ipopt());
+  const IpoptOutcome out = solve_with_ipopt(prob, posture_ipopt(task));
   s.iterations = out.iterations;
   if (out.x.size() != kHolzbaurDofs) return s;
   s.q = out.x;
@@ -136,7 +137,7 @@ LiaoReach liao_reach_in_ranges(const HolzbaurArm& arm, const LiaoTask& task) {
           Eigen::VectorXd x0(kHolzbaurDofs);
           x0 << elv * kDeg, q2 * kDeg, rot * kDeg, elb * kDeg, 0.0;
           prob.x0 = clamp(x0, prob.x_lower, prob.x_upper);
-          const IpoptOutcome out = solve_with_ipopt(prob, posture_ipopt());
+          const IpoptOutcome out = solve_with_ipopt(prob, posture_ipopt(task));
           ++r.starts;
           if (!out.success || out.x.size() != kHolzbaurDofs) continue;
           ++r.successful;

@@ -66,6 +66,9 @@ LiaoStudyConfig read_liao_study_config(const Config& c) {
   s.controller.ipopt.max_iter = static_cast<int>(c.integer("ipopt.max_iter", 500, 1, 100000));
   s.controller.ipopt.max_cpu_time_s = c.number("ipopt.max_cpu_time_s", 60.0, 0.0, 1e5, true);
   s.controller.ipopt.print_level = static_cast<int>(c.integer("ipopt.print_level", 0, 0, 12));
+  parse_ipopt_linear_solver(c.string("ipopt.linear_solver", std::string("dense"), {"dense", "mumps"}),
+                            s.controller.ipopt.linear_solver);
+  s.task.linear_solver = s.controller.ipopt.linear_solver;
   s.map.enabled = c.boolean("map.enabled", false);
   s.map.lateral_m = c.numbers("map.lateral_m", std::vector<double>{0.0}, 0, -1.0, 1.0);
   s.map.anterior_m = c.numbers("map.anterior_m", std::vector<double>{0.27}, 0, -1.0, 1.0);

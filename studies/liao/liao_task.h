@@ -15,6 +15,7 @@
 
 #include "arm_models/holzbaur2005/arm_statics.h"
 #include "arm_models/holzbaur2005/holzbaur2005_arm.h"
+#include "optimisation/ipopt_problem.h"
 
 namespace fesarm {
 
@@ -40,6 +41,8 @@ struct LiaoTask {
   // posture solve (Ipopt); false: the earlier Newton solve that ignores them
   // and only records the violation (null_space.joint_ranges = "ignored").
   bool joint_ranges_as_bounds = true;
+  // Ipopt's linear solver in the posture solves (ipopt.linear_solver, as the controllers')
+  IpoptLinearSolver linear_solver = IpoptLinearSolver::dense;
 };
 
 Eigen::Matrix3d liao_R_TL();

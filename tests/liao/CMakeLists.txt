@@ -1,6 +1,6 @@
 fesarm_add_test(test_liao test_liao.cpp)
 target_link_libraries(test_liao PRIVATE fesarm::liao)
-fesarm_add_test(test_ipopt_problem test_ipopt_problem.cpp)
+fesarm_add_test(test_ipopt_problem test_ipopt_problem.cpp test_dense_ma27.cpp)
 target_link_libraries(test_ipopt_problem PRIVATE fesarm::liao)
 
 # issue 23: a task out of the arm's reach inside its joint ranges exits 2 and

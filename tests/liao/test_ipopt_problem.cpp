@@ -115,3 +115,41 @@ TEST_CASE("liao_ipopt_problem_reports_an_infeasible_problem", "[liao][ipopt]") {
   CHECK_THROWS_AS(solve_with_ipopt(bad), std::invalid_argument);
   CHECK(ipopt_status_name(12345) == "Ipopt_status_12345");
 }
+
+TEST_CASE("liao_ipopt_problem_dense_and_mumps_linear_solvers_agree", "[liao][ipopt][dense_ma27]") {
+  // The same problems through Ipopt's MA27 interface with fesarm's dense
+  // solver and through MUMPS (this binary links both, and Simbody): a
+  // successful dense run means Ipopt called fesarm's MA27 routines (there is
+  // no other MA27 in the process: Ipopt would throw "not available").
+  IpoptLinearSolver parsed = IpoptLinearSolver::mumps;
+  CHECK(parse_ipopt_linear_solver("dense", parsed));
+  CHECK(parsed == IpoptLinearSolver::dense);
+  CHECK_FALSE(parse_ipopt_linear_solver("ma27", parsed));
+  CHECK(IpoptSettings{}.linear_solver == IpoptLinearSolver::dense);  // the default
+  IpoptProblem dependent = qp();
+  // the equality twice: a rank-deficient Jacobian, a singular KKT matrix
+  // until Ipopt perturbs it (the dense solver's INFO(1) = 3 path)
+  dependent.g_lower = Eigen::Vector3d(6, 1, 1);
+  dependent.g_upper = Eigen::Vector3d(1e20, 1, 1);
+  dependent.g = [](const Eigen::VectorXd& x) { return Eigen::VectorXd(Eigen::Vector3d(x.sum(), x(0) - x(1), x(0) - x(1))); };
+  dependent.jac_g = [](const Eigen::VectorXd&) {
+    Eigen::MatrixXd J(3, 3);
+    J << 1, 1, 1, 1, -1, 0, 1, -1, 0;
+    return J;
+  };
+  for (const IpoptProblem& p : {qp(), dependent}) {
+    IpoptSettings s;
+    s.linear_solver = IpoptLinearSolver::mumps;
+    const IpoptOutcome m = solve_with_ipopt(p, s);
+    s.linear_solver = IpoptLinearSolver::dense;
+    const IpoptOutcome d = solve_with_ipopt(p, s);
+    INFO(m.status_name << " / " << d.status_name);
+    CHECK(m.linear_solver == "mumps");
+    CHECK(d.linear_solver == "dense");
+    REQUIRE(m.success);
+    REQUIRE(d.success);
+    CHECK((d.x - Eigen::Vector3d(3.2, 2.2, 0.6)).norm() < 1e-6);
+    CHECK((d.x - m.x).norm() < 1e-8);
+    CHECK(std::abs(d.objective - m.objective) < 1e-7);  // both within Ipopt's tol 1e-8 of the optimum
+  }
+}
