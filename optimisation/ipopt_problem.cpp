@@ -1,5 +1,6 @@
 #include "optimisation/ipopt_problem.h"
 #include "optimisation/dense_ma27.h"
+#include "optimisation/ipopt_clock.h"
 
 #include <algorithm>
 #include <mutex>
@@ -181,6 +182,7 @@ IpoptOutcome solve_with_ipopt(const IpoptProblem& problem, const IpoptSettings& 
   const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
   out = nlp->out_;
   out.linear_solver = ipopt_linear_solver_name(settings.linear_solver);
+  out.clock = ipopt_clock_name();
   out.status = static_cast<int>(st);
   out.status_name = ipopt_status_name(out.status);
   out.success = st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level;

@@ -46,7 +46,8 @@ struct IpoptOutcome {
   double objective = 0;
   int iterations = 0;
   double max_constraint_violation = 0;
-  std::string linear_solver;    // the one that ran: "dense" or "mumps" 
+  std::string linear_solver;    // the one that ran: "dense" or "mumps"
+  std::string clock;            // Ipopt's CPU-time clock: "coarse" / "exact" (fesarm's) or "ipopt" (optimisation/ipopt_clock.h)
 };
 
 IpoptOutcome solve_with_ipopt(const IpoptProblem& problem, const IpoptSettings& settings = {});

@@ -14,6 +14,7 @@
 
 #include "bench/bench_clock.h"
 #include "engine/config_reader.h"
+#include "optimisation/ipopt_clock.h"
 #include "studies/liao/liao_study.h"
 
 #ifndef FESARM_SOURCE_DIR
@@ -33,6 +34,7 @@ struct Variant {
   fesarm::LiaoControllerSettings pc;
   std::vector<double> t_solve, t_exact;
   fesarm::LiaoSolution s;
+  fesarm::IpoptClock clock = fesarm::IpoptClock::coarse;
 };
 
 int main(int argc, char** argv) {
@@ -41,19 +43,25 @@ int main(int argc, char** argv) {
   // the two linear solvers side by side, alternating within each round
   std::vector<Variant> variants;
   const std::string only = argc > 3 ? argv[3] : "";  // one variant only (for a profile)
-  for (const char* solver : {"mumps", "dense"}) {
-    if (!only.empty() && only != solver) continue;
+  struct Choice { const char* name; const char* solver; fesarm::IpoptClock clock; };
+  for (const Choice& c : {Choice{"mumps, exact clock", "mumps", fesarm::IpoptClock::exact},
+                          Choice{"dense, exact clock", "dense", fesarm::IpoptClock::exact},
+                          Choice{"mumps, coarse clock", "mumps", fesarm::IpoptClock::coarse},
+                          Choice{"dense, coarse clock", "dense", fesarm::IpoptClock::coarse}}) {
+    if (!only.empty() && only != c.name) continue;
     Variant v;
-    v.name = solver;
+    v.name = c.name;
     const fesarm::LiaoStudyConfig cfg = fesarm::read_liao_study_config(
-        fesarm::Config::from_file(path, {std::string("ipopt.linear_solver=\"") + solver + "\""}));
+        fesarm::Config::from_file(path, {std::string("ipopt.linear_solver=\"") + c.solver + "\""}));
     v.rc = fesarm::make_liao_run_context(cfg);
     v.pc = fesarm::liao_proposed_settings(cfg, fesarm::liao_min_potential_q2(v.rc->ctx));
+    v.clock = c.clock;
     variants.push_back(std::move(v));
   }
   fesarm::HolzbaurData data = fesarm::make_holzbaur_data(*variants[0].rc->arm);
   for (int r = 0; r < rounds; ++r)
     for (Variant& v : variants) {
+      const fesarm::ScopedIpoptClock clock(v.clock);  // every Ipopt solve of this variant
       const double c0 = fesarm::bench::thread_cpu_s();
       v.s = fesarm::solve_liao_proposed(v.rc->ctx, v.pc);
       const double c1 = fesarm::bench::thread_cpu_s();
@@ -68,7 +76,8 @@ int main(int argc, char** argv) {
   std::printf("Liao proposed solve (%s), %d rounds, thread CPU, median (min, max):\n", path.c_str(), rounds);
   for (const Variant& v : variants) {
     const fesarm::LiaoSolution& s = v.s;
-    std::printf("  ipopt.linear_solver = %s (ran: %s)\n", v.name, s.ipopt.linear_solver.c_str());
+    std::printf("  %s (ran: linear solver %s, clock %s)\n", v.name, s.ipopt.linear_solver.c_str(),
+                s.ipopt.clock.c_str());
     std::printf("    one proposed solve (spline solve + exact polish): %8.2f ms (%.2f, %.2f)  x%.2f vs %s\n",
                 1e3 * median(v.t_solve), 1e3 * *std::min_element(v.t_solve.begin(), v.t_solve.end()),
                 1e3 * *std::max_element(v.t_solve.begin(), v.t_solve.end()),

@@ -3,6 +3,7 @@ add_library(fesarm_liao_lib STATIC
   ${PROJECT_SOURCE_DIR}/muscles/short_range_stiffness.cpp
   ${PROJECT_SOURCE_DIR}/optimisation/ipopt_problem.cpp
   ${PROJECT_SOURCE_DIR}/optimisation/dense_ma27.cpp
+  ${PROJECT_SOURCE_DIR}/optimisation/ipopt_clock.cpp
   liao_task.cpp
   liao_reach.cpp
   liao_stiffness.cpp
