@@ -150,12 +150,20 @@ IpoptOutcome solve_with_ipopt(const IpoptProblem& problem, const IpoptSettings& 
   const auto n = problem.x0.size();
   if (problem.x_lower.size() != n || problem.x_upper.size() != n || problem.g_lower.size() != problem.g_upper.size())
     throw std::invalid_argument("ipopt_problem: inconsistent sizes");
-  // Debian's Ipopt 3.11 uses MUMPS, which is not thread-safe (concurrent
-  // solves abort in DMUMPS_LOAD_INIT): solves are serialised process-wide.
-  // This is the one piece of shared state, and it guards a library's.
-  if (settings.linear_solver == IpoptLinearSolver::dense) install_dense_ma27();
+  // MUMPS is not thread-safe (concurrent solves abort in DMUMPS_LOAD_INIT):
+  // its solves are serialised process-wide. This is the one piece of shared
+  // state, and it guards a library's. Solves with the dense solver run
+  // concurrently: it keeps no state outside the arrays of its caller, and
+  // Ipopt 3.11.9 itself keeps none between application objects (its one
+  // mutable static, TaggedObject::unique_tag_, is thread-local: .tdata in
+  // Debian's libipopt.so.1; the rest of .bss is the loader's MA27 pointers,
+  // written once under install_dense_ma27's once_flag, MA28 common blocks
+  // (not used) and MUMPS' instance count); docs/liao_stability.md.
+  const bool dense = settings.linear_solver == IpoptLinearSolver::dense;
+  if (dense) install_dense_ma27();
   static std::mutex mumps_mutex;
-  std::lock_guard<std::mutex> lock(mumps_mutex);
+  std::unique_lock<std::mutex> lock(mumps_mutex, std::defer_lock);
+  if (!dense) lock.lock();
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetNumericValue("tol", settings.tol);
   app->Options()->SetNumericValue("constr_viol_tol", settings.constr_viol_tol);
@@ -164,7 +172,7 @@ IpoptOutcome solve_with_ipopt(const IpoptProblem& problem, const IpoptSettings& 
   app->Options()->SetNumericValue("max_cpu_time", settings.max_cpu_time_s);
   app->Options()->SetStringValue("hessian_approximation", "limited-memory");
   app->Options()->SetStringValue("sb", "yes");  // no banner
-  if (settings.linear_solver == IpoptLinearSolver::dense) {
+  if (dense) {
     app->Options()->SetStringValue("linear_solver", "ma27");            // its interface, fesarm's solver
     app->Options()->SetStringValue("linear_system_scaling", "none");    // MC19 is HSL's; the solver scales itself
     app->Options()->SetStringValue("ma27_ignore_singularity", "no");    // singular -> Ipopt's perturbation

@@ -2,8 +2,9 @@
 // A small dense wrapper around Ipopt (3.11): the problem is given as
 // callbacks, the Hessian is approximated by limited-memory BFGS, and the
 // outcome carries Ipopt's own return status so that failures are reported,
-// never mistaken for results. Thread-safe: solves are serialised (MUMPS,
-// the linear solver of Debian's Ipopt, is not reentrant).
+// never mistaken for results. Thread-safe: solves with MUMPS (not
+// reentrant) are serialised process-wide, solves with the dense solver run
+// concurrently.
 // Linear solver of the KKT systems: `dense` (default) is fesarm's own
 // Bunch-Kaufman LDL^T (optimisation/dense_ma27.h) handed to Ipopt's MA27
 // interface; `mumps` is the MUMPS that Debian's Ipopt is built with.

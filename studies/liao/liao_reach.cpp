@@ -207,6 +207,19 @@ LiaoInRangeRun liao_in_range_nodes(const HolzbaurArm& arm, HolzbaurData& data, c
         found = k;
       }
     }
+  // fallback: the reach posture may lie on the other elbow branch (the
+  // zero-distance postures form a curve, and which point of it the reach
+  // solve returns is decided by rounding, e.g. the linear solver): every
+  // candidate node from scratch, nearest first (the seed was above)
+  for (int d = 1; d < std::min(n, 6) && found < 0; ++d)
+    for (int k : {seed - d, seed + d}) {
+      if (k < 0 || k >= n || found >= 0) continue;
+      PostureSolution s = liao_solve_posture_in_ranges_from_scratch(arm, data, task, q2[k]);
+      if (on_branch(s)) {
+        run.solutions[k] = s;
+        found = k;
+      }
+    }
   if (found < 0) return run;
   // why the run ends at node k: a posture exists but leaves the ranges
   // (named coordinates), or none exists (the target is out of reach there)

@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <thread>
+#include <vector>
 
 #include "optimisation/ipopt_problem.h"
 
@@ -152,4 +154,41 @@ TEST_CASE("liao_ipopt_problem_dense_and_mumps_linear_solvers_agree", "[liao][ipo
     CHECK((d.x - m.x).norm() < 1e-8);
     CHECK(std::abs(d.objective - m.objective) < 1e-7);  // both within Ipopt's tol 1e-8 of the optimum
   }
+}
+
+TEST_CASE("liao_ipopt_problem_dense_solves_run_concurrently_with_serial_results", "[liao][ipopt][dense_ma27]") {
+  // Dense solves are not serialised: four threads, each many solves of the
+  // QP and of Rosenbrock with its equality, every result bit-identical to
+  // the serial one (iterations, x, objective).
+  IpoptProblem rosen;
+  rosen.x_lower = Eigen::Vector2d(-5, -5);
+  rosen.x_upper = Eigen::Vector2d(5, 5);
+  rosen.x0 = Eigen::Vector2d(-1.2, 1.0);
+  rosen.g_lower = rosen.g_upper = Eigen::VectorXd::Constant(1, 1.5);  // x0 + x1 = 1.5
+  rosen.f = [](const Eigen::VectorXd& x) { return 100 * std::pow(x(1) - x(0) * x(0), 2) + std::pow(1 - x(0), 2); };
+  rosen.grad_f = [](const Eigen::VectorXd& x) {
+    return Eigen::VectorXd(Eigen::Vector2d(-400 * x(0) * (x(1) - x(0) * x(0)) - 2 * (1 - x(0)),
+                                           200 * (x(1) - x(0) * x(0))));
+  };
+  rosen.g = [](const Eigen::VectorXd& x) { return Eigen::VectorXd::Constant(1, x.sum()); };
+  rosen.jac_g = [](const Eigen::VectorXd&) { return Eigen::MatrixXd::Ones(1, 2); };
+  const std::vector<IpoptProblem> problems{qp(), rosen};
+  std::vector<IpoptOutcome> serial;
+  for (const IpoptProblem& p : problems) serial.push_back(solve_with_ipopt(p));
+  for (const IpoptOutcome& o : serial) REQUIRE(o.success);
+  constexpr int kThreads = 4, kSolves = 25;
+  std::vector<int> mismatches(kThreads, 0);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t)
+    threads.emplace_back([&, t] {
+      for (int k = 0; k < kSolves; ++k) {
+        const std::size_t i = static_cast<std::size_t>((t + k) % 2);
+        const IpoptOutcome o = solve_with_ipopt(problems[i]);
+        if (o.status != serial[i].status || o.iterations != serial[i].iterations || o.x != serial[i].x ||
+            o.objective != serial[i].objective)
+          ++mismatches[static_cast<std::size_t>(t)];
+      }
+    });
+  for (std::thread& th : threads) th.join();
+  for (int t = 0; t < kThreads; ++t) CHECK(mismatches[static_cast<std::size_t>(t)] == 0);
 }

@@ -598,4 +598,14 @@ TEST_CASE("liao_config_errors_name_key_and_value", "[liao]") {
                     Catch::Contains("task.target_m"));
   CHECK_THROWS_WITH(read_liao_study_config(Config::from_string("[null_space]\nq2_min_deg = 50.0\nq2_max_deg = 40.0\n", "t.toml")),
                     Catch::Contains("q2_max_deg"));
+  // the Ipopt linear solver: dense (default) or mumps, in the controllers and the posture solves alike
+  CHECK_THROWS_WITH(read_liao_study_config(Config::from_string("[ipopt]\nlinear_solver = \"ma27\"\n", "t.toml")),
+                    Catch::Contains("ipopt.linear_solver") && Catch::Contains("ma27") && Catch::Contains("t.toml"));
+  const LiaoStudyConfig dflt = read_liao_study_config(Config::from_string(good, "t.toml"));
+  CHECK(dflt.controller.ipopt.linear_solver == IpoptLinearSolver::dense);
+  CHECK(dflt.task.linear_solver == IpoptLinearSolver::dense);
+  const LiaoStudyConfig mumps =
+      read_liao_study_config(Config::from_string("[ipopt]\nlinear_solver = \"mumps\"\n", "t.toml"));
+  CHECK(mumps.controller.ipopt.linear_solver == IpoptLinearSolver::mumps);
+  CHECK(mumps.task.linear_solver == IpoptLinearSolver::mumps);
 }
