@@ -51,6 +51,16 @@ Triplets triplets_of(const Eigen::MatrixXd& M, std::mt19937& rng) {
   return t;
 }
 
+// Every nonzero entry of the lower triangle once (exact: no duplicates split).
+Triplets lower_triangle_of(const Eigen::MatrixXd& A) {
+  Triplets t;
+  t.n = static_cast<int>(A.rows());
+  for (int c = 0; c < t.n; ++c)
+    for (int r = c; r < t.n; ++r)
+      if (A(r, c) != 0) t.add(r, c, A(r, c));
+  return t;
+}
+
 struct Factorised {
   int info1 = 0, info2 = 0, negative = 0;
   int n = 0, nsteps = 0, maxfrt = 0;
@@ -198,13 +208,7 @@ TEST_CASE("dense_ma27_reports_a_singular_matrix_with_its_rank", "[liao][ipopt][d
        1, 2, 1, 2,
        2, -3, 2, -3;
   for (int k = 0; k < 2; ++k) {
-    const Eigen::Matrix4d& A = k == 0 ? M : R;
-    Triplets t;
-    t.n = 4;
-    for (int c = 0; c < 4; ++c)
-      for (int r = c; r < 4; ++r)
-        if (A(r, c) != 0) t.add(r, c, A(r, c));
-    Factorised f = factorise(t);
+    Factorised f = factorise(lower_triangle_of(k == 0 ? M : R));
     INFO("matrix " << k);
     CHECK(f.info1 == 3);
     CHECK(f.info2 == (k == 0 ? 3 : 2));  // INFO(2): the rank
@@ -222,12 +226,7 @@ TEST_CASE("dense_ma27_reports_a_singular_matrix_with_its_rank", "[liao][ipopt][d
   // nearly singular but not within N eps of the largest entry: regular
   Eigen::Matrix4d N = M;
   N(3, 3) += 1e-9;
-  Triplets tn;
-  tn.n = 4;
-  for (int c = 0; c < 4; ++c)
-    for (int r = c; r < 4; ++r)
-      if (N(r, c) != 0) tn.add(r, c, N(r, c));
-  Factorised fn = factorise(tn);
+  Factorised fn = factorise(lower_triangle_of(N));
   CHECK(fn.info1 == 0);
   CHECK(fn.negative == 1);
 }

@@ -5,9 +5,13 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <chrono>
 #include <thread>
 #include <vector>
 
+#include <coin/IpUtils.hpp>
+
+#include "optimisation/ipopt_clock.h"
 #include "optimisation/ipopt_problem.h"
 
 using namespace fesarm;
@@ -148,12 +152,43 @@ TEST_CASE("liao_ipopt_problem_dense_and_mumps_linear_solvers_agree", "[liao][ipo
     INFO(m.status_name << " / " << d.status_name);
     CHECK(m.linear_solver == "mumps");
     CHECK(d.linear_solver == "dense");
+    // Ipopt's clock calls reach fesarm's (optimisation/ipopt_clock.h), coarse by default
+    CHECK(d.clock == "coarse");
+    CHECK(ipopt_clock_is_fesarms());
     REQUIRE(m.success);
     REQUIRE(d.success);
     CHECK((d.x - Eigen::Vector3d(3.2, 2.2, 0.6)).norm() < 1e-6);
     CHECK((d.x - m.x).norm() < 1e-8);
     CHECK(std::abs(d.objective - m.objective) < 1e-7);  // both within Ipopt's tol 1e-8 of the optimum
   }
+}
+
+TEST_CASE("liao_ipopt_clock_coarse_and_exact_readings", "[liao][ipopt]") {
+  // exact: a getrusage per reading; coarse: one reading serves for up to
+  // 100 us of monotonic time, so a burst of readings costs one system call;
+  // both never run backwards
+  {
+    const ScopedIpoptClock exact(IpoptClock::exact);
+    const long long before = ipopt_clock_readings();
+    double last = Ipopt::CpuTime();
+    for (int i = 0; i < 100; ++i) {
+      const double t = Ipopt::CpuTime();
+      CHECK(t >= last);
+      last = t;
+    }
+    CHECK(ipopt_clock_readings() - before == 101);
+  }
+  const ScopedIpoptClock coarse(IpoptClock::coarse);
+  const long long before = ipopt_clock_readings();
+  for (int i = 0; i < 100; ++i) (void)Ipopt::SysTime();
+  CHECK(ipopt_clock_readings() - before <= 10);  // 100 calls take a few us: one reading (more only if preempted)
+  CHECK(ipopt_clock_readings() - before >= 1);
+  // the reading is refreshed after the period
+  const double t0 = Ipopt::CpuTime();
+  volatile double sink = 0;
+  const auto start = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - start < std::chrono::milliseconds(20)) sink = sink + 1.0;
+  CHECK(Ipopt::CpuTime() > t0);  // 20 ms of busy work, visible to the coarse clock
 }
 
 TEST_CASE("liao_ipopt_problem_dense_solves_run_concurrently_with_serial_results", "[liao][ipopt][dense_ma27]") {
