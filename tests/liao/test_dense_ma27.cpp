@@ -124,7 +124,7 @@ Eigen::MatrixXd random_indefinite(int n, int negative, double decades, std::mt19
 
 }  // namespace
 
-TEST_CASE("dense_ma27_solves_random_symmetric_indefinite_systems_with_their_inertia", "[liao][ipopt][dense_ma27]") {
+TEST_CASE("liao_dense_ma27_solves_random_symmetric_indefinite_systems_with_their_inertia", "[liao][ipopt][dense_ma27]") {
   std::mt19937 rng(20261225);
   for (int trial = 0; trial < 60; ++trial) {
     const int n = 1 + trial % 30;
@@ -144,7 +144,7 @@ TEST_CASE("dense_ma27_solves_random_symmetric_indefinite_systems_with_their_iner
   }
 }
 
-TEST_CASE("dense_ma27_equilibrates_badly_scaled_kkt_matrices", "[liao][ipopt][dense_ma27]") {
+TEST_CASE("liao_dense_ma27_equilibrates_badly_scaled_kkt_matrices", "[liao][ipopt][dense_ma27]") {
   // Ipopt's augmented system near a solution: [W + Sigma, J^T; J, -delta I]
   // with barrier terms Sigma from 1e-8 to 1e8; inertia (n, m, 0) for W + Sigma
   // positive definite on the null space of J.
@@ -164,7 +164,7 @@ TEST_CASE("dense_ma27_equilibrates_badly_scaled_kkt_matrices", "[liao][ipopt][de
   CHECK((x - x_ref).norm() <= 1e-8 * x_ref.norm());
 }
 
-TEST_CASE("dense_ma27_sums_duplicates_and_ignores_out_of_range_entries_with_a_warning", "[liao][ipopt][dense_ma27]") {
+TEST_CASE("liao_dense_ma27_sums_duplicates_and_ignores_out_of_range_entries_with_a_warning", "[liao][ipopt][dense_ma27]") {
   // [[4, 1], [1, -3]] given as 4 = 1 + 3 on the diagonal, the off-diagonal once per triangle
   Triplets t;
   t.n = 2;
@@ -194,7 +194,7 @@ TEST_CASE("dense_ma27_sums_duplicates_and_ignores_out_of_range_entries_with_a_wa
   CHECK(info[1] == 1);
 }
 
-TEST_CASE("dense_ma27_reports_a_singular_matrix_with_its_rank", "[liao][ipopt][dense_ma27]") {
+TEST_CASE("liao_dense_ma27_reports_a_singular_matrix_with_its_rank", "[liao][ipopt][dense_ma27]") {
   // T diag(2, -1, 4, 0) T^T with the last row of T = row 1 + row 2: rank 3,
   // inertia (2, 1, 1); and a rank-2 matrix of repeated rows, inertia (1, 1, 2)
   Eigen::Matrix4d M;
@@ -231,7 +231,7 @@ TEST_CASE("dense_ma27_reports_a_singular_matrix_with_its_rank", "[liao][ipopt][d
   CHECK(fn.negative == 1);
 }
 
-TEST_CASE("dense_ma27_refuses_bad_sizes_workspace_and_non_finite_entries", "[liao][ipopt][dense_ma27]") {
+TEST_CASE("liao_dense_ma27_refuses_bad_sizes_workspace_and_non_finite_entries", "[liao][ipopt][dense_ma27]") {
   int icntl[kMa27IcntlLength], info[kMa27InfoLength], ikeep[3], iw1[2], iw[8], nsteps = 0, iflag = 0, liw = 8;
   double cntl[kMa27CntlLength], ops = 0;
   fesarm_dense_ma27id(icntl, cntl);
