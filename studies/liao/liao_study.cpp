@@ -410,6 +410,13 @@ LiaoStudyResult run_liao_study(const LiaoStudyConfig& cfg, const std::string& ou
   s << "proposed_solve_time_s_median = " << r.proposed_median_time_s << "\n";
   s << "proposed_solve_time_s_max = " << r.proposed_max_time_s << "\n";
   s << "timing_repeats = " << cfg.timing_repeats << "\n";
+  // which Ipopt linear solver and clock ran (the proposed controller's outcome; docs/liao_stability.md)
+  s << "ipopt_linear_solver = \""
+    << (r.proposed.ipopt.linear_solver.empty() ? ipopt_linear_solver_name(cfg.controller.ipopt.linear_solver)
+                                               : r.proposed.ipopt.linear_solver)
+    << "\"  # dense: fesarm's LDL^T through Ipopt's MA27 interface; mumps: MUMPS\n";
+  s << "ipopt_clock = \"" << (r.proposed.ipopt.clock.empty() ? std::string("-") : r.proposed.ipopt.clock)
+    << "\"  # coarse: fesarm's getrusage clock, 100 us; ipopt: Ipopt's own\n";
   s << "null_space_q2_deg = [" << rc->null_space.q2_min() / kDeg << ", " << rc->null_space.q2_max() / kDeg << "]\n";
   s << "null_space_joint_ranges = \"" << (cfg.task.joint_ranges_as_bounds ? "bounds" : "ignored") << "\"\n";
   s << "null_space_limit_low = \"" << rc->null_space.limit_low() << "\"  # what ends the table below\n";
