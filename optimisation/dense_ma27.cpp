@@ -189,14 +189,18 @@ void fesarm_dense_ma27bd(int* N, int* NZ, const int* IRN, const int* ICN, double
     const int r = std::max(i, j) - 1, c = std::min(i, j) - 1;
     F[static_cast<std::ptrdiff_t>(c) * n + r] += A[k];
   }
-  equilibrate(n, F, s, work);
-  double max_abs = 0;
-  for (int c = 0; c < n; ++c)
-    for (int r = c; r < n; ++r) max_abs = std::max(max_abs, std::abs(F[static_cast<std::ptrdiff_t>(c) * n + r]));
-  if (!std::isfinite(max_abs)) {  // a sum of finite entries overflowed
+  auto max_abs_entry = [&] {
+    double m = 0;
+    for (int c = 0; c < n; ++c)
+      for (int r = c; r < n; ++r) m = std::max(m, std::abs(F[static_cast<std::ptrdiff_t>(c) * n + r]));
+    return m;
+  };
+  if (!std::isfinite(max_abs_entry())) {  // a sum of finite entries overflowed
     INFO[0] = -5;
     return;
   }
+  equilibrate(n, F, s, work);
+  const double max_abs = max_abs_entry();
 
   const int lwork = kWorkPerColumn * n;
   int lapack_info = 0;

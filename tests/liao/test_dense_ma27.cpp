@@ -265,6 +265,16 @@ TEST_CASE("liao_dense_ma27_refuses_bad_sizes_workspace_and_non_finite_entries", 
   a[0] = std::nan("");
   fesarm_dense_ma27bd(&n, &nz, irn, icn, a.data(), &la, iw, &liw, ikeep, &nsteps, &maxfrt, iw1, icntl, cntl, info);
   CHECK(info[0] == -5);
+  // finite duplicates whose sum overflows: -5 as well
+  {
+    int irn2[2] = {1, 1}, icn2[2] = {1, 1}, nz2 = 2;
+    std::vector<double> a2(la_needed + 1, 0.0);
+    a2[0] = a2[1] = 1e308;
+    int la2 = static_cast<int>(a2.size());
+    fesarm_dense_ma27bd(&n, &nz2, irn2, icn2, a2.data(), &la2, iw, &liw, ikeep, &nsteps, &maxfrt, iw1, icntl, cntl,
+                        info);
+    CHECK(info[0] == -5);
+  }
   // a solve without a factorisation: NaN, not a number that looks right
   double rhs[1] = {1.0}, w[1];
   fesarm_dense_ma27cd(&n, a.data(), &la, iw, &liw, w, &maxfrt, rhs, iw1, &nsteps, icntl, cntl);
