@@ -5,7 +5,13 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <chrono>
+#include <thread>
+#include <vector>
 
+#include <coin/IpUtils.hpp>
+
+#include "optimisation/ipopt_clock.h"
 #include "optimisation/ipopt_problem.h"
 
 using namespace fesarm;
@@ -114,4 +120,110 @@ TEST_CASE("liao_ipopt_problem_reports_an_infeasible_problem", "[liao][ipopt]") {
   bad.x_upper = Eigen::Vector3d(1, 1, 1);
   CHECK_THROWS_AS(solve_with_ipopt(bad), std::invalid_argument);
   CHECK(ipopt_status_name(12345) == "Ipopt_status_12345");
+}
+
+TEST_CASE("liao_ipopt_problem_dense_and_mumps_linear_solvers_agree", "[liao][ipopt][dense_ma27]") {
+  // The same problems through Ipopt's MA27 interface with fesarm's dense
+  // solver and through MUMPS (this binary links both, and Simbody): a
+  // successful dense run means Ipopt called fesarm's MA27 routines (there is
+  // no other MA27 in the process: Ipopt would throw "not available").
+  IpoptLinearSolver parsed = IpoptLinearSolver::mumps;
+  CHECK(parse_ipopt_linear_solver("dense", parsed));
+  CHECK(parsed == IpoptLinearSolver::dense);
+  CHECK_FALSE(parse_ipopt_linear_solver("ma27", parsed));
+  CHECK(IpoptSettings{}.linear_solver == IpoptLinearSolver::dense);  // the default
+  IpoptProblem dependent = qp();
+  // the equality twice: a rank-deficient Jacobian, a singular KKT matrix
+  // until Ipopt perturbs it (the dense solver's INFO(1) = 3 path)
+  dependent.g_lower = Eigen::Vector3d(6, 1, 1);
+  dependent.g_upper = Eigen::Vector3d(1e20, 1, 1);
+  dependent.g = [](const Eigen::VectorXd& x) { return Eigen::VectorXd(Eigen::Vector3d(x.sum(), x(0) - x(1), x(0) - x(1))); };
+  dependent.jac_g = [](const Eigen::VectorXd&) {
+    Eigen::MatrixXd J(3, 3);
+    J << 1, 1, 1, 1, -1, 0, 1, -1, 0;
+    return J;
+  };
+  for (const IpoptProblem& p : {qp(), dependent}) {
+    IpoptSettings s;
+    s.linear_solver = IpoptLinearSolver::mumps;
+    const IpoptOutcome m = solve_with_ipopt(p, s);
+    s.linear_solver = IpoptLinearSolver::dense;
+    const IpoptOutcome d = solve_with_ipopt(p, s);
+    INFO(m.status_name << " / " << d.status_name);
+    CHECK(m.linear_solver == "mumps");
+    CHECK(d.linear_solver == "dense");
+    // Ipopt's clock calls reach fesarm's (optimisation/ipopt_clock.h), coarse by default
+    CHECK(d.clock == "coarse");
+    CHECK(ipopt_clock_is_fesarms());
+    REQUIRE(m.success);
+    REQUIRE(d.success);
+    CHECK((d.x - Eigen::Vector3d(3.2, 2.2, 0.6)).norm() < 1e-6);
+    CHECK((d.x - m.x).norm() < 1e-8);
+    CHECK(std::abs(d.objective - m.objective) < 1e-7);  // both within Ipopt's tol 1e-8 of the optimum
+  }
+}
+
+TEST_CASE("liao_ipopt_clock_coarse_and_exact_readings", "[liao][ipopt]") {
+  // exact: a getrusage per reading; coarse: one reading serves for up to
+  // 100 us of monotonic time, so a burst of readings costs one system call;
+  // both never run backwards
+  {
+    const ScopedIpoptClock exact(IpoptClock::exact);
+    const long long before = ipopt_clock_readings();
+    double last = Ipopt::CpuTime();
+    for (int i = 0; i < 100; ++i) {
+      const double t = Ipopt::CpuTime();
+      CHECK(t >= last);
+      last = t;
+    }
+    CHECK(ipopt_clock_readings() - before == 101);
+  }
+  const ScopedIpoptClock coarse(IpoptClock::coarse);
+  const long long before = ipopt_clock_readings();
+  for (int i = 0; i < 100; ++i) (void)Ipopt::SysTime();
+  CHECK(ipopt_clock_readings() - before <= 10);  // 100 calls take a few us: one reading (more only if preempted)
+  CHECK(ipopt_clock_readings() - before >= 1);
+  // the reading is refreshed after the period
+  const double t0 = Ipopt::CpuTime();
+  volatile double sink = 0;
+  const auto start = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - start < std::chrono::milliseconds(20)) sink = sink + 1.0;
+  CHECK(Ipopt::CpuTime() > t0);  // 20 ms of busy work, visible to the coarse clock
+}
+
+TEST_CASE("liao_ipopt_problem_dense_solves_run_concurrently_with_serial_results", "[liao][ipopt][dense_ma27]") {
+  // Dense solves are not serialised: four threads, each many solves of the
+  // QP and of Rosenbrock with its equality, every result bit-identical to
+  // the serial one (iterations, x, objective).
+  IpoptProblem rosen;
+  rosen.x_lower = Eigen::Vector2d(-5, -5);
+  rosen.x_upper = Eigen::Vector2d(5, 5);
+  rosen.x0 = Eigen::Vector2d(-1.2, 1.0);
+  rosen.g_lower = rosen.g_upper = Eigen::VectorXd::Constant(1, 1.5);  // x0 + x1 = 1.5
+  rosen.f = [](const Eigen::VectorXd& x) { return 100 * std::pow(x(1) - x(0) * x(0), 2) + std::pow(1 - x(0), 2); };
+  rosen.grad_f = [](const Eigen::VectorXd& x) {
+    return Eigen::VectorXd(Eigen::Vector2d(-400 * x(0) * (x(1) - x(0) * x(0)) - 2 * (1 - x(0)),
+                                           200 * (x(1) - x(0) * x(0))));
+  };
+  rosen.g = [](const Eigen::VectorXd& x) { return Eigen::VectorXd::Constant(1, x.sum()); };
+  rosen.jac_g = [](const Eigen::VectorXd&) { return Eigen::MatrixXd::Ones(1, 2); };
+  const std::vector<IpoptProblem> problems{qp(), rosen};
+  std::vector<IpoptOutcome> serial;
+  for (const IpoptProblem& p : problems) serial.push_back(solve_with_ipopt(p));
+  for (const IpoptOutcome& o : serial) REQUIRE(o.success);
+  constexpr int kThreads = 4, kSolves = 25;
+  std::vector<int> mismatches(kThreads, 0);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t)
+    threads.emplace_back([&, t] {
+      for (int k = 0; k < kSolves; ++k) {
+        const std::size_t i = static_cast<std::size_t>((t + k) % 2);
+        const IpoptOutcome o = solve_with_ipopt(problems[i]);
+        if (o.status != serial[i].status || o.iterations != serial[i].iterations || o.x != serial[i].x ||
+            o.objective != serial[i].objective)
+          ++mismatches[static_cast<std::size_t>(t)];
+      }
+    });
+  for (std::thread& th : threads) th.join();
+  for (int t = 0; t < kThreads; ++t) CHECK(mismatches[static_cast<std::size_t>(t)] == 0);
 }
