@@ -39,6 +39,7 @@ struct Data {
   PinTreeData pin_tree;             // scratch of the pin-tree fast path
   Eigen::MatrixXd reduced_N;        // nu x nc, reduced_dynamics.h
   Eigen::VectorXd reduced_Ndot_cdot;  // nu
+  PathScratchHandle path_scratch;   // scratch of model.path_set(), if any
 };
 
 Data make_data(const Model& model);

@@ -1,6 +1,7 @@
 #include "engine/forward_dynamics.h"
 
 #include <cmath>
+#include <stdexcept>
 
 namespace fesarm {
 
@@ -39,11 +40,22 @@ Data make_data(const Model& model) {
   const int nb = model.matter().getNumBodies();
   d.body_forces.resize(nb);
   d.body_accelerations.resize(nb);
+  if (const MusclePathSet* set = model.path_set()) d.path_scratch = PathScratchHandle(set->make_scratch());
   return d;
 }
 
 void compute_muscle_paths(const Model& model, Data& data) {
   const int nu = model.nu();
+  if (const MusclePathSet* set = model.path_set()) {  // one pass for every muscle
+    if (!data.path_scratch.get()) throw std::logic_error("compute_muscle_paths: Data not made for this model");
+    set->compute(data.q, *data.path_scratch.get(), data.muscle_length_m, data.moment_arm_m);
+    for (int i = 0; i < model.num_muscles(); ++i) {
+      double speed = 0.0;
+      for (int j = 0; j < nu; ++j) speed -= data.moment_arm_m(i, j) * data.u[j];  // dL/dt = -sum r_j qdot_j
+      data.muscle_speed_mps[i] = speed;
+    }
+    return;
+  }
   for (int i = 0; i < model.num_muscles(); ++i) {
     double r[64];  // moment arms of one muscle; nu <= 64 checked below
     if (nu > 64) throw std::length_error("more than 64 mobilities");

@@ -49,6 +49,11 @@ std::shared_ptr<const Model> build_model(ModelSpec spec) {
     offset += mu.muscle->num_states();
   }
   m->num_muscle_states_ = offset;
+  if (spec.path_set && spec.path_set->num_muscles() != static_cast<int>(spec.muscles.size()))
+    throw std::invalid_argument("model '" + spec.name + "': the path set has " +
+                                std::to_string(spec.path_set->num_muscles()) + " muscles, the model " +
+                                std::to_string(spec.muscles.size()));
+  m->path_set_ = std::move(spec.path_set);
   m->muscles_ = std::move(spec.muscles);
   m->coordinate_names_ = std::move(spec.coordinate_names);
   m->coordinate_map_ = std::move(spec.coordinates);

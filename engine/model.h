@@ -56,6 +56,9 @@ struct ModelSpec {
   // constraints only; ArmSystem::project).
   double constraint_tolerance = 1e-10;
   std::vector<MuscleUnit> muscles;
+  // Optional: every muscle's path in one call (muscle_path.h), used by
+  // compute_muscle_paths() in place of the per-muscle paths; null = per muscle.
+  std::shared_ptr<const MusclePathSet> path_set;
   std::vector<JointFriction> friction;          // empty, or one per generalized speed
   // Every effective parameter of the arm (for the machine-readable record).
   std::map<std::string, double> parameters;
@@ -82,6 +85,8 @@ class Model {
   int muscle_state_offset(int i) const { return muscle_state_offsets_[static_cast<std::size_t>(i)]; }
   const MuscleModel& muscle(int i) const { return *muscles_[static_cast<std::size_t>(i)].muscle; }
   const MusclePath& path(int i) const { return *muscles_[static_cast<std::size_t>(i)].path; }
+  // Every muscle's path in one call, or nullptr (ModelSpec::path_set).
+  const MusclePathSet* path_set() const { return path_set_.get(); }
   const std::vector<std::string>& coordinate_names() const { return coordinate_names_; }
   // Coordinates seen by controllers: nu without a map.
   int num_coordinates() const { return static_cast<int>(coordinate_names_.size()); }
@@ -112,6 +117,7 @@ class Model {
   S::State default_state_;
   int nq_ = 0, nu_ = 0, num_muscle_states_ = 0;
   std::vector<MuscleUnit> muscles_;
+  std::shared_ptr<const MusclePathSet> path_set_;
   std::vector<int> muscle_state_offsets_;
   std::vector<std::string> coordinate_names_;
   std::shared_ptr<const CoordinateMap> coordinate_map_;

@@ -1,5 +1,7 @@
 #pragma once
 // How a muscle's length depends on the skeleton's configuration.
+#include <memory>
+
 #include <Eigen/Core>
 
 namespace fesarm {
@@ -28,6 +30,48 @@ class ConstantMomentArmPath final : public MusclePath {
  private:
   double a0_m_;
   Eigen::VectorXd d_m_;
+};
+
+// Per-thread scratch of a MusclePathSet (lives in Data; copying a Data copies it).
+class PathScratch {
+ public:
+  virtual ~PathScratch() = default;
+  virtual std::unique_ptr<PathScratch> clone() const = 0;
+};
+
+// The paths of every muscle of a model at once, for arms whose muscles share
+// one kinematics pass per posture (Holzbaur: bodies, wrap-object frames).
+// Immutable; its mutable state lives in the PathScratch it makes. Each
+// muscle's result equals its MusclePath's (model.path(i)); the set only
+// shares the work. Optional (ModelSpec::path_set): without it the engine
+// calls each muscle's path.
+class MusclePathSet {
+ public:
+  virtual ~MusclePathSet() = default;
+  virtual int num_muscles() const = 0;
+  virtual std::unique_ptr<PathScratch> make_scratch() const = 0;
+  // length_m (num_muscles) and moment_arm_m (num_muscles x nq, r = -dL/dq),
+  // both sized by the caller.
+  virtual void compute(const Eigen::VectorXd& q, PathScratch& scratch, Eigen::VectorXd& length_m,
+                       Eigen::MatrixXd& moment_arm_m) const = 0;
+};
+
+// Owning handle of a PathScratch that copies deeply (so that Data stays copyable).
+class PathScratchHandle {
+ public:
+  PathScratchHandle() = default;
+  explicit PathScratchHandle(std::unique_ptr<PathScratch> p) : p_(std::move(p)) {}
+  PathScratchHandle(const PathScratchHandle& o) : p_(o.p_ ? o.p_->clone() : nullptr) {}
+  PathScratchHandle& operator=(const PathScratchHandle& o) {
+    if (this != &o) p_ = o.p_ ? o.p_->clone() : nullptr;
+    return *this;
+  }
+  PathScratchHandle(PathScratchHandle&&) = default;
+  PathScratchHandle& operator=(PathScratchHandle&&) = default;
+  PathScratch* get() const { return p_.get(); }
+
+ private:
+  std::unique_ptr<PathScratch> p_;
 };
 
 }  // namespace fesarm

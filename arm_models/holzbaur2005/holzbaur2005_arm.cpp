@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <stdexcept>
 
 #include "arm_models/holzbaur2005/arm_eval.h"
+#include "arm_models/holzbaur2005/muscle_geometry.h"
 #include "muscles/muscle_registry.h"
 
 #ifndef FESARM_HOLZBAUR2005_DATA_DIR
@@ -309,6 +311,36 @@ void HolzbaurMusclePath::compute(const Eigen::VectorXd& q, double& length_m, dou
   const holz::D1 L = holz::muscle_length(*arm_, muscle_, k);
   length_m = L.v;
   for (int j = 0; j < kHolzbaurDofs; ++j) r[j] = -L.d[j];
+}
+
+namespace {
+struct HolzbaurPathScratch final : PathScratch {
+  HolzbaurData data;
+  bool valid = false;  // data holds the results at data.q
+  std::unique_ptr<PathScratch> clone() const override { return std::make_unique<HolzbaurPathScratch>(*this); }
+};
+}  // namespace
+
+std::unique_ptr<PathScratch> HolzbaurPathSet::make_scratch() const {
+  auto s = std::make_unique<HolzbaurPathScratch>();
+  s->data = make_holzbaur_data(*arm_);
+  return s;
+}
+
+void HolzbaurPathSet::compute(const Eigen::VectorXd& q, PathScratch& scratch, Eigen::VectorXd& length_m,
+                              Eigen::MatrixXd& moment_arm_m) const {
+  if (q.size() != kHolzbaurDofs) throw std::invalid_argument("HolzbaurPathSet: q must have 5 entries");
+  auto* s = dynamic_cast<HolzbaurPathScratch*>(&scratch);
+  if (!s) throw std::invalid_argument("HolzbaurPathSet: scratch not made by this path set");
+  const bool same_q =
+      s->valid && std::memcmp(s->data.q.data(), q.data(), sizeof(double) * kHolzbaurDofs) == 0;  // bit for bit
+  if (!same_q) {
+    s->valid = false;  // stays false if the evaluation throws
+    compute_stateless_muscle_geometry(*arm_, s->data, q);
+    s->valid = true;
+  }
+  length_m = s->data.length_m;
+  moment_arm_m = s->data.moment_arm_m;
 }
 
 }  // namespace fesarm

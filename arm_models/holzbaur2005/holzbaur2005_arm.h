@@ -179,4 +179,22 @@ class HolzbaurMusclePath final : public MusclePath {
   int muscle_;
 };
 
+// fesarm::MusclePathSet of the arm's muscles: one kinematics pass (bodies,
+// wrap-object frames) per posture for all of them, the results of
+// HolzbaurMusclePath bit for bit (compute_stateless_muscle_geometry). The
+// scratch (a HolzbaurData) keeps the last posture's results: a call at the
+// same q (bit for bit; e.g. the finite-difference Jacobian's columns of the
+// speeds and muscle states) copies them.
+class HolzbaurPathSet final : public MusclePathSet {
+ public:
+  explicit HolzbaurPathSet(std::shared_ptr<const HolzbaurArm> arm) : arm_(std::move(arm)) {}
+  int num_muscles() const override { return arm_->num_muscles(); }
+  std::unique_ptr<PathScratch> make_scratch() const override;
+  void compute(const Eigen::VectorXd& q, PathScratch& scratch, Eigen::VectorXd& length_m,
+               Eigen::MatrixXd& moment_arm_m) const override;
+
+ private:
+  std::shared_ptr<const HolzbaurArm> arm_;
+};
+
 }  // namespace fesarm

@@ -4,6 +4,7 @@
 // between the two segments (girdle couplings included). H and HDot come from
 // the exact first/second derivatives of that chain (forward-mode AD).
 #include <stdexcept>
+#include <type_traits>
 
 #include "arm_models/holzbaur2005/arm_eval.h"
 #include "arm_models/holzbaur2005/holzbaur2005_arm.h"
@@ -68,49 +69,76 @@ class ArmChainMobilizer final : public S::MobilizedBody::Custom::Implementation 
     holz::eval_kinematics(*arm_, q, k);
     return k.X_TB[static_cast<std::size_t>(parent_)].inverse() * k.X_TB[static_cast<std::size_t>(child_)];
   }
+  // The dual numbers carry one slot per dof of this mobilizer (slot l =
+  // coordinate dofs_[l]); the other coordinates enter as constants (0).
+  // Forward-mode slots never mix, so every value and derivative has the bits
+  // of the former 5-slot evaluation, at 1-3 slots' cost (issue 26).
+  template <int N>
+  using Link1 = Dual<double, N>;
+  template <int N>
+  using Link2 = Dual<Dual<double, N>, N>;
+  template <int N>
+  void seed_link(const S::Vector& q, Link1<N>* qd) const {
+    for (int c = 0; c < kHolzbaurDofs; ++c) qd[c] = Link1<N>(0.0);
+    for (int l = 0; l < N; ++l) qd[dofs_[l]] = Link1<N>::variable(q[l], l);
+  }
+  template <int N>
+  void seed_link(const S::Vector& q, Link2<N>* qd) const {
+    for (int c = 0; c < kHolzbaurDofs; ++c) qd[c] = Link2<N>(0.0);
+    for (int l = 0; l < N; ++l) qd[dofs_[l]] = Link2<N>::variable(Link1<N>::variable(q[l], l), l);
+  }
+  // Calls f.template operator()<N>() with N = the number of dofs (1..5).
+  template <class F>
+  void with_width(F&& f) const {
+    switch (dofs_.size()) {
+      case 1: f(std::integral_constant<int, 1>()); break;
+      case 2: f(std::integral_constant<int, 2>()); break;
+      case 3: f(std::integral_constant<int, 3>()); break;
+      case 4: f(std::integral_constant<int, 4>()); break;
+      case 5: f(std::integral_constant<int, 5>()); break;
+      default: throw std::logic_error("ArmChainMobilizer: 1 to 5 dofs");
+    }
+  }
   // H columns: omega_l = vee(dR/dq_l R^T), v_l = dp/dq_l (in F = parent frame).
   void columns(const S::State& s, S::Vec3* w, S::Vec3* v) const {
-    const S::Vector q = getQ(s);
-    double qf[kHolzbaurDofs] = {0, 0, 0, 0, 0};
-    for (int l = 0; l < static_cast<int>(dofs_.size()); ++l) qf[dofs_[l]] = q[l];
-    D1 qd[kHolzbaurDofs];
-    holz::seed(qf, qd);
-    const holz::Xform<D1> X = relative<D1>(qd);
-    for (int l = 0; l < static_cast<int>(dofs_.size()); ++l) {
-      const int g = dofs_[l];
-      S::Mat33 W(0);
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j)
-          for (int m = 0; m < 3; ++m) W(i, j) += X.R(i, m).d[g] * X.R(j, m).v;
-      w[l] = S::Vec3(W(2, 1), W(0, 2), W(1, 0));
-      v[l] = S::Vec3(X.p[0].d[g], X.p[1].d[g], X.p[2].d[g]);
-    }
+    with_width([&](auto width) {
+      constexpr int N = decltype(width)::value;
+      Link1<N> qd[kHolzbaurDofs];
+      seed_link<N>(getQ(s), qd);
+      const holz::Xform<Link1<N>> X = relative<Link1<N>>(qd);
+      for (int l = 0; l < N; ++l) {
+        S::Mat33 W(0);
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j)
+            for (int m = 0; m < 3; ++m) W(i, j) += X.R(i, m).d[l] * X.R(j, m).v;
+        w[l] = S::Vec3(W(2, 1), W(0, 2), W(1, 0));
+        v[l] = S::Vec3(X.p[0].d[l], X.p[1].d[l], X.p[2].d[l]);
+      }
+    });
   }
   // HDot columns: sum_k dH_l/dq_k * u_k with the state's u.
   void hdot_columns(const S::State& s, S::Vec3* w, S::Vec3* v) const {
-    const S::Vector q = getQ(s), us = getU(s);
-    const int n = static_cast<int>(dofs_.size());
-    double qf[kHolzbaurDofs] = {0, 0, 0, 0, 0};
-    for (int l = 0; l < n; ++l) qf[dofs_[l]] = q[l];
-    D2 qd[kHolzbaurDofs];
-    holz::seed(qf, qd);
-    const holz::Xform<D2> X = relative<D2>(qd);
-    for (int l = 0; l < n; ++l) {
-      const int g = dofs_[l];
-      S::Mat33 W(0);
-      S::Vec3 a(0);
-      for (int kk = 0; kk < n; ++kk) {
-        const int h = dofs_[kk];
-        for (int i = 0; i < 3; ++i) {
-          for (int j = 0; j < 3; ++j)
-            for (int m = 0; m < 3; ++m)
-              W(i, j) += (X.R(i, m).d[g].d[h] * X.R(j, m).v.v + X.R(i, m).d[g].v * X.R(j, m).d[h].v) * us[kk];
-          a[i] += X.p[i].d[g].d[h] * us[kk];
+    with_width([&](auto width) {
+      constexpr int N = decltype(width)::value;
+      const S::Vector& us = getU(s);
+      Link2<N> qd[kHolzbaurDofs];
+      seed_link<N>(getQ(s), qd);
+      const holz::Xform<Link2<N>> X = relative<Link2<N>>(qd);
+      for (int l = 0; l < N; ++l) {
+        S::Mat33 W(0);
+        S::Vec3 a(0);
+        for (int kk = 0; kk < N; ++kk) {
+          for (int i = 0; i < 3; ++i) {
+            for (int j = 0; j < 3; ++j)
+              for (int m = 0; m < 3; ++m)
+                W(i, j) += (X.R(i, m).d[l].d[kk] * X.R(j, m).v.v + X.R(i, m).d[l].v * X.R(j, m).d[kk].v) * us[kk];
+            a[i] += X.p[i].d[l].d[kk] * us[kk];
+          }
         }
+        w[l] = S::Vec3(W(2, 1), W(0, 2), W(1, 0));
+        v[l] = a;
       }
-      w[l] = S::Vec3(W(2, 1), W(0, 2), W(1, 0));
-      v[l] = a;
-    }
+    });
   }
 
   std::shared_ptr<const HolzbaurArm> arm_;
@@ -179,6 +207,7 @@ ModelSpec make_holzbaur2005_spec(std::shared_ptr<const HolzbaurArm> arm, const M
     p.tendon_slack_length_m = mu.tendon_slack_length_m;
     spec.muscles.push_back({registry.make(muscle_model, p, muscle_constants), std::make_unique<HolzbaurMusclePath>(arm, i)});
   }
+  spec.path_set = std::make_shared<HolzbaurPathSet>(arm);  // one kinematics pass for the 16 paths
   spec.parameters = arm->parameters();
   return spec;
 }

@@ -23,14 +23,15 @@ std::vector<holz::WrapBranch>* memory_of(const HolzbaurArm& arm, HolzbaurData& d
 }  // namespace
 
 namespace {
-void geometry_from(const HolzbaurArm& arm, HolzbaurData& data, const Eigen::VectorXd& q, const holz::Kinematics<D1>& k) {
+void geometry_from(const HolzbaurArm& arm, HolzbaurData& data, const Eigen::VectorXd& q, const holz::Kinematics<D1>& k,
+                   bool with_memory = true) {
   data.q = q;
   data.length_m.resize(arm.num_muscles());
   data.moment_arm_m.resize(arm.num_muscles(), kHolzbaurDofs);
   data.wraps_engaged.resize(static_cast<std::size_t>(arm.num_muscles()));
   for (int i = 0; i < arm.num_muscles(); ++i) {
     const D1 L = holz::muscle_length<D1>(arm, i, k, &data.wraps_engaged[static_cast<std::size_t>(i)], nullptr,
-                                     memory_of(arm, data, i));
+                                         with_memory ? memory_of(arm, data, i) : nullptr);
     data.length_m[i] = L.v;
     for (int j = 0; j < kHolzbaurDofs; ++j) data.moment_arm_m(i, j) = -L.d[j];
   }
@@ -45,6 +46,16 @@ void compute_muscle_geometry(const HolzbaurArm& arm, HolzbaurData& data, const E
   holz::eval_kinematics(arm, qd, k);
   holz::eval_wrap_frames(arm, k);
   geometry_from(arm, data, q, k);
+}
+
+void compute_stateless_muscle_geometry(const HolzbaurArm& arm, HolzbaurData& data, const Eigen::VectorXd& q) {
+  check(q);
+  D1 qd[kHolzbaurDofs];
+  holz::seed(q.data(), qd);
+  holz::Kinematics<D1>& k = data.kinematics_d1;
+  holz::eval_kinematics(arm, qd, k);
+  holz::eval_wrap_frames(arm, k);
+  geometry_from(arm, data, q, k, false);
 }
 
 void compute_muscle_geometry_and_gravity(const HolzbaurArm& arm, HolzbaurData& data, const Eigen::VectorXd& q) {

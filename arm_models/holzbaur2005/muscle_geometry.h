@@ -15,6 +15,11 @@ namespace fesarm {
 // and data.wraps_engaged. Exact derivatives (forward-mode AD).
 void compute_muscle_geometry(const HolzbaurArm& arm, HolzbaurData& data, const Eigen::VectorXd& q);
 
+// compute_muscle_geometry without the previous-wrap memory whatever the
+// option: every path a function of q alone (the engine's paths,
+// HolzbaurMusclePath and HolzbaurPathSet).
+void compute_stateless_muscle_geometry(const HolzbaurArm& arm, HolzbaurData& data, const Eigen::VectorXd& q);
+
 // compute_muscle_geometry plus data.gravity_torque_Nm (= -dV/dq, as
 // gravity_torque_Nm() in arm_statics.h) from the same kinematics pass.
 void compute_muscle_geometry_and_gravity(const HolzbaurArm& arm, HolzbaurData& data, const Eigen::VectorXd& q);
