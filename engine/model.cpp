@@ -49,6 +49,7 @@ std::shared_ptr<const Model> build_model(ModelSpec spec) {
     offset += mu.muscle->num_states();
   }
   m->num_muscle_states_ = offset;
+  if (spec.muscles.empty()) spec.path_set = nullptr;  // no muscles: no paths to compute
   if (spec.path_set && spec.path_set->num_muscles() != static_cast<int>(spec.muscles.size()))
     throw std::invalid_argument("model '" + spec.name + "': the path set has " +
                                 std::to_string(spec.path_set->num_muscles()) + " muscles, the model " +

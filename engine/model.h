@@ -58,6 +58,8 @@ struct ModelSpec {
   std::vector<MuscleUnit> muscles;
   // Optional: every muscle's path in one call (muscle_path.h), used by
   // compute_muscle_paths() in place of the per-muscle paths; null = per muscle.
+  // It must cover spec.muscles in order (build_model throws otherwise); with
+  // no muscles left it is dropped.
   std::shared_ptr<const MusclePathSet> path_set;
   std::vector<JointFriction> friction;          // empty, or one per generalized speed
   // Every effective parameter of the arm (for the machine-readable record).

@@ -8,6 +8,8 @@
 #include <ctime>
 #include <cstdio>
 #include <cstdlib>
+#include <random>
+#include <string>
 #include <vector>
 
 #include "arm_models/holzbaur2005/arm_statics.h"
@@ -41,7 +43,10 @@ class Constant final : public fesarm::Controller {  // excitation 0.2 on every m
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int n = argc > 1 ? std::atoi(argv[1]) : 2000;
+  // "dump": print every engine path result and right-hand side at 200 states
+  // with %.17g (for a bit-for-bit comparison of two builds), then exit.
+  const bool dump = argc > 1 && std::string(argv[1]) == "dump";
+  const int n = argc > 1 && !dump ? std::atoi(argv[1]) : 2000;
   fesarm::HolzbaurArmOptions o;
   o.osim_path = fesarm::holzbaur2005_default_osim_path();
   const auto arm = fesarm::HolzbaurArm::load(o);
@@ -49,6 +54,40 @@ int main(int argc, char** argv) {
   Eigen::VectorXd q(5);
   q << 0.3, 0.7, -0.3, 1.1, 0.4;  // rad
   double sink = 0.0;
+  if (dump) {
+    fesarm::MuscleRegistry reg;
+    fesarm::register_builtin_muscles(reg);
+    fesarm::ModelSpec spec_set = fesarm::make_holzbaur2005_spec(arm, reg);
+    fesarm::ModelSpec spec_each = fesarm::make_holzbaur2005_spec(arm, reg);
+    spec_each.path_set = nullptr;
+    const auto model_set = fesarm::build_model(std::move(spec_set));
+    const auto model_each = fesarm::build_model(std::move(spec_each));
+    const Constant controller;
+    fesarm::ArmSystem sys_set(*model_set, controller), sys_each(*model_each, controller);
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> u01(0.0, 1.0);
+    std::vector<double> y(static_cast<std::size_t>(sys_set.size())), ydot(y.size());
+    for (int k = 0; k < 200; ++k) {
+      for (int i = 0; i < 5; ++i) {
+        y[static_cast<std::size_t>(i)] = arm->range_min()[i] + u01(rng) * (arm->range_max()[i] - arm->range_min()[i]);
+        y[static_cast<std::size_t>(5 + i)] = 2.0 * u01(rng) - 1.0;
+      }
+      for (std::size_t c = 10; c < y.size(); ++c) y[c] = u01(rng);
+      for (fesarm::ArmSystem* sys : {&sys_each, &sys_set}) {
+        sys->rhs(0.0, y.data(), ydot.data());
+        const fesarm::Data& d = sys->data();
+        for (int i = 0; i < 16; ++i) {
+          std::printf("L %.17g r", d.muscle_length_m[i]);
+          for (int j = 0; j < 5; ++j) std::printf(" %.17g", d.moment_arm_m(i, j));
+          std::printf("\n");
+        }
+        std::printf("ydot");
+        for (double v : ydot) std::printf(" %.17g", v);
+        std::printf("\n");
+      }
+    }
+    return 0;
+  }
   std::vector<double> us, cpu_us;
   // Thread CPU time as well as wall time: on a shared machine the wall time
   // includes time the thread was descheduled.
