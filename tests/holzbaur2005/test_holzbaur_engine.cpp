@@ -140,3 +140,43 @@ TEST_CASE("Holzbaur arm in the engine: Simbody gravity forces = -dV/dq, moment a
     CHECK(worst_fd < 2e-6);
   }
 }
+
+TEST_CASE("holzbaur2005_path_set_equals_the_per_muscle_paths_bit_for_bit", "[holzbaur2005][engine]") {
+  // The engine's one-pass path set (HolzbaurPathSet, with its per-q result
+  // cache) against the 16 HolzbaurMusclePath::compute, exactly, at postures
+  // visited in an order that repeats some (cache hits) and after a Data copy.
+  const auto model = engine_model(true);
+  REQUIRE(model->path_set() != nullptr);
+  Data d = make_data(*model);
+  const std::vector<Eigen::VectorXd> qs = postures(12, 21);
+  int checked = 0;
+  for (int k = 0; k < 24; ++k) {
+    const Eigen::VectorXd& q = qs[static_cast<std::size_t>(k % 3 == 2 ? k / 3 : k / 2)];
+    d.q = q;
+    d.u = Eigen::VectorXd::Constant(5, 0.1 * k);
+    compute_muscle_paths(*model, d);
+    Data copy = d;  // the scratch is copied deeply; the copy gives the same results
+    compute_muscle_paths(*model, copy);
+    for (int i = 0; i < 16; ++i) {
+      double L = 0, r[5];
+      model->path(i).compute(q, L, r);
+      CHECK(d.muscle_length_m[i] == L);
+      CHECK(copy.muscle_length_m[i] == L);
+      double speed = 0.0;
+      for (int j = 0; j < 5; ++j) {
+        CHECK(d.moment_arm_m(i, j) == r[j]);
+        CHECK(copy.moment_arm_m(i, j) == r[j]);
+        speed -= r[j] * d.u[j];
+      }
+      CHECK(d.muscle_speed_mps[i] == speed);
+      ++checked;
+    }
+  }
+  CHECK(checked == 24 * 16);
+  // A path set that does not cover the spec's muscles is refused.
+  MuscleRegistry reg;
+  register_builtin_muscles(reg);
+  ModelSpec spec = make_holzbaur2005_spec(arm16(), reg);
+  spec.muscles.pop_back();
+  CHECK_THROWS_AS(build_model(std::move(spec)), std::invalid_argument);
+}
