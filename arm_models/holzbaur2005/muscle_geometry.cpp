@@ -24,7 +24,7 @@ std::vector<holz::WrapBranch>* memory_of(const HolzbaurArm& arm, HolzbaurData& d
 
 namespace {
 void geometry_from(const HolzbaurArm& arm, HolzbaurData& data, const Eigen::VectorXd& q, const holz::Kinematics<D1>& k,
-                   bool with_memory = true) {
+                   bool with_memory) {
   data.q = q;
   data.length_m.resize(arm.num_muscles());
   data.moment_arm_m.resize(arm.num_muscles(), kHolzbaurDofs);
@@ -38,34 +38,31 @@ void geometry_from(const HolzbaurArm& arm, HolzbaurData& data, const Eigen::Vect
 }
 }  // namespace
 
-void compute_muscle_geometry(const HolzbaurArm& arm, HolzbaurData& data, const Eigen::VectorXd& q) {
+namespace {
+// The kinematics (first derivatives) and wrap frames at q, then every muscle's path.
+const holz::Kinematics<D1>& geometry_pass(const HolzbaurArm& arm, HolzbaurData& data, const Eigen::VectorXd& q,
+                                          bool with_memory) {
   check(q);
   D1 qd[kHolzbaurDofs];
   holz::seed(q.data(), qd);
   holz::Kinematics<D1>& k = data.kinematics_d1;
   holz::eval_kinematics(arm, qd, k);
   holz::eval_wrap_frames(arm, k);
-  geometry_from(arm, data, q, k);
+  geometry_from(arm, data, q, k, with_memory);
+  return k;
+}
+}  // namespace
+
+void compute_muscle_geometry(const HolzbaurArm& arm, HolzbaurData& data, const Eigen::VectorXd& q) {
+  geometry_pass(arm, data, q, true);
 }
 
 void compute_stateless_muscle_geometry(const HolzbaurArm& arm, HolzbaurData& data, const Eigen::VectorXd& q) {
-  check(q);
-  D1 qd[kHolzbaurDofs];
-  holz::seed(q.data(), qd);
-  holz::Kinematics<D1>& k = data.kinematics_d1;
-  holz::eval_kinematics(arm, qd, k);
-  holz::eval_wrap_frames(arm, k);
-  geometry_from(arm, data, q, k, false);
+  geometry_pass(arm, data, q, false);
 }
 
 void compute_muscle_geometry_and_gravity(const HolzbaurArm& arm, HolzbaurData& data, const Eigen::VectorXd& q) {
-  check(q);
-  D1 qd[kHolzbaurDofs];
-  holz::seed(q.data(), qd);
-  holz::Kinematics<D1>& k = data.kinematics_d1;
-  holz::eval_kinematics(arm, qd, k);
-  holz::eval_wrap_frames(arm, k);
-  geometry_from(arm, data, q, k);
+  const holz::Kinematics<D1>& k = geometry_pass(arm, data, q, true);
   D1 V(0.0);
   const double g = arm.options().gravity_mps2;
   for (const HolzbaurSegment& s : arm.segments())
