@@ -79,8 +79,11 @@ JointXform<T> joint_transform_parts(const OsimJoint& j, const std::vector<T>& co
 }
 
 // full = false: only the bodies and coordinates the muscle paths and statics need.
+// bodies (optional): evaluate only these (a sublist of body_order(full)
+// closed under parents, in its order); the others' poses are left unset.
 template <class T>
-void eval_kinematics(const HolzbaurArm& arm, const T* q, Kinematics<T>& k, bool full = false) {
+void eval_kinematics(const HolzbaurArm& arm, const T* q, Kinematics<T>& k, bool full = false,
+                     const std::vector<int>* bodies = nullptr) {
   const auto& coords = arm.coords();
   const OsimModel& m = arm.osim();
   k.coord.resize(coords.size());
@@ -92,7 +95,7 @@ void eval_kinematics(const HolzbaurArm& arm, const T* q, Kinematics<T>& k, bool 
   }
   k.X_TB.resize(m.bodies.size());
   k.X_TB[0] = Xform<T>();
-  for (int b : arm.body_order(full)) {
+  for (int b : bodies ? *bodies : arm.body_order(full)) {
     const OsimJoint& j = m.bodies[static_cast<std::size_t>(b)].joint;
     const Xform<T>& X_TP = k.X_TB[static_cast<std::size_t>(j.parent)];
     if (arm.constant_joint(b)) {

@@ -24,7 +24,16 @@ class ArmChainMobilizer final : public S::MobilizedBody::Custom::Implementation 
   ArmChainMobilizer(S::SimbodyMatterSubsystem& matter, std::shared_ptr<const HolzbaurArm> arm, int parent_body,
                     int child_body, std::vector<int> dofs)
       : Implementation(matter, static_cast<int>(dofs.size()), static_cast<int>(dofs.size()), 0),
-        arm_(std::move(arm)), parent_(parent_body), child_(child_body), dofs_(std::move(dofs)) {}
+        arm_(std::move(arm)), parent_(parent_body), child_(child_body), dofs_(std::move(dofs)) {
+    // The bodies X_TP and X_TC need: the child and its ancestors (the parent
+    // is one), in the evaluation order; the same operations as the whole list.
+    const OsimModel& m = arm_->osim();
+    std::vector<char> chain(m.bodies.size(), 0);
+    for (int b = child_; b > 0; b = m.bodies[static_cast<std::size_t>(b)].joint.parent) chain[static_cast<std::size_t>(b)] = 1;
+    if (parent_ > 0 && !chain[static_cast<std::size_t>(parent_)])
+      throw std::logic_error("ArmChainMobilizer: the parent body is not an ancestor of the child");
+    for (int b : arm_->body_order(false)) if (chain[static_cast<std::size_t>(b)]) chain_bodies_.push_back(b);
+  }
 
   Implementation* clone() const override { return new ArmChainMobilizer(*this); }
 
@@ -66,7 +75,7 @@ class ArmChainMobilizer final : public S::MobilizedBody::Custom::Implementation 
   template <class T>
   holz::Xform<T> relative(const T* q) const {
     holz::Kinematics<T> k;
-    holz::eval_kinematics(*arm_, q, k);
+    holz::eval_kinematics(*arm_, q, k, false, &chain_bodies_);
     return k.X_TB[static_cast<std::size_t>(parent_)].inverse() * k.X_TB[static_cast<std::size_t>(child_)];
   }
   // The dual numbers carry one slot per dof of this mobilizer (slot l =
@@ -144,6 +153,7 @@ class ArmChainMobilizer final : public S::MobilizedBody::Custom::Implementation 
   std::shared_ptr<const HolzbaurArm> arm_;
   int parent_, child_;
   std::vector<int> dofs_;
+  std::vector<int> chain_bodies_;  // bodies relative() evaluates
 };
 
 }  // namespace
