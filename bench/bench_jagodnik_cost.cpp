@@ -16,7 +16,8 @@
 //     evaluation), with each task's thread CPU and the 2-thread makespan of
 //     parallel_for's schedule on those CPU times.
 //   build/bench/bench_jagodnik_cost --profile [evaluations=300]
-//     the 12-task evaluation repeated on one thread (for perf).
+//     the 12-task evaluation of the optimisers' path (studies/study) repeated
+//     on one thread (for perf).
 #include "bench/bench_clock.h"
 #include <algorithm>
 #include <chrono>
@@ -34,7 +35,11 @@
 #include "muscles/muscle_registry.h"
 #include "studies/jagodnik2010/controller_structure.h"
 #include "studies/jagodnik2010/reaching_tasks.h"
+#include "optimisation/batch_evaluator.h"
+#include "studies/jagodnik2010/study_translation.h"
 #include "studies/jagodnik2010/trial_evaluation.h"
+#include "studies/jagodnik2010/trial_message.h"
+#include "studies/study/study_jobs.h"
 
 using namespace fesarm;
 using fesarm::bench::Clock;
@@ -65,10 +70,14 @@ Eigen::MatrixXd two_parameter_gains(double kp, double kd) {
 // Kp 1, Kd 0.2, rtol 1e-6) with the hand-written closed-form right-hand
 // side under CVODE with its difference-quotient Jacobian, against the
 // default engine's 12-task cost on 2 threads; thread CPU for the movement,
-// wall and process CPU (both threads) for the evaluation, interleaved.
-// per_task: also each task's thread CPU on one thread (interleaved too), and
-// the makespan of parallel_for's schedule (tasks handed out in index order to
-// the first free thread) on 2 threads with those times.
+// process CPU (both threads) for the evaluations, interleaved. Three
+// evaluations side by side: run_trials (one model build per evaluation,
+// tasks in index order: the first two rounds' measure), and the path the
+// optimisers take (studies/study: StudyJobs with the model built once per
+// arm, movements as jobs of the thread evaluator) in index order and
+// longest first (job_order.h). per_task: also each task's thread CPU on one
+// thread (interleaved too), the one-thread evaluations, and the 2-thread
+// makespans of both schedules on those times.
 void issue26_ratio(const MuscleRegistry& registry, const Jagodnik2010ArmOptions& arm,
                    const TrialSettings& settings, const std::vector<ReachingTask>& tasks, int rounds,
                    bool per_task) {
@@ -85,15 +94,44 @@ void issue26_ratio(const MuscleRegistry& registry, const Jagodnik2010ArmOptions&
     reference.linear_solver = "sundials_dense";
     reference.fixed_size_vectors = false;
     const Eigen::MatrixXd G = two_parameter_gains(0.956134, 0.136090);
-    std::vector<double> ref_ms, eval_wall_ms, eval_cpu_ms, eval1_ms;
+    // The study path: what `fesarm jagodnik2010` and `fesarm study` evaluate.
+    const StudyConfig study_cfg = jagodnik2010_as_study(Jagodnik2010StudyConfig{}, registry);
+    const StudyJobs jobs(study_cfg, registry);
+    const auto in_order = make_thread_evaluator(std::cref(jobs), 2);
+    const auto longest_first = make_thread_evaluator(std::cref(jobs), 2, trial_request_kind);
+    const auto one_thread = make_thread_evaluator(std::cref(jobs), 1);
+    std::vector<double> ref_ms, trials_cpu_ms, order_cpu_ms, lpt_cpu_ms, eval1_ms, study1_ms;
     std::vector<std::vector<double>> task_ms(tasks.size());
     std::vector<double> y(y0.size());
     constexpr double kRadPerDeg = M_PI / 180;
+    std::vector<std::vector<double>> first_outcomes;  // every evaluation must give these bits
+    auto same_bits = [&](const std::vector<TrialOutcome>& outcomes) {
+      std::vector<std::vector<double>> e;
+      for (const TrialOutcome& o : outcomes) e.push_back(encode(o));
+      if (first_outcomes.empty()) first_outcomes = e;
+      if (e != first_outcomes) {
+        std::fprintf(stderr, "an evaluation gave other bits than the first\n");
+        std::exit(1);
+      }
+    };
+    auto outcomes = [](const std::vector<StudyTrial>& trials) {
+      std::vector<TrialOutcome> o;
+      for (const StudyTrial& t : trials) o.push_back(t.outcome);
+      return o;
+    };
+    auto process_cpu_ms = [](auto&& f) {
+      const double p0 = process_cpu_s();
+      f();
+      return 1e3 * (process_cpu_s() - p0);
+    };
     for (int r = 0; r < rounds; ++r) {
       if (per_task) {
-        const double c1 = thread_cpu_s();
-        run_trials(registry, {arm}, G, tasks, settings, 1);
+        double c1 = thread_cpu_s();
+        same_bits(run_trials(registry, {arm}, G, tasks, settings, 1));
         eval1_ms.push_back(1e3 * (thread_cpu_s() - c1));
+        c1 = thread_cpu_s();
+        same_bits(outcomes(run_study_jobs(*one_thread, jobs, 0, {G})[0]));
+        study1_ms.push_back(1e3 * (thread_cpu_s() - c1));
         for (std::size_t i = 0; i < tasks.size(); ++i) {
           const double c2 = thread_cpu_s();
           run_movement(*model, G, tasks[i].start_deg * kRadPerDeg, tasks[i].target_deg * kRadPerDeg, settings);
@@ -105,23 +143,30 @@ void issue26_ratio(const MuscleRegistry& registry, const Jagodnik2010ArmOptions&
       integ->initialize(0.0, y0.data());
       for (int k = 1; k <= 2000; ++k) integ->advance(0.001 * k, y.data());
       ref_ms.push_back(1e3 * (thread_cpu_s() - c0));
-      const double p0 = process_cpu_s();
-      const auto t0 = Clock::now();
-      run_trials(registry, {arm}, G, tasks, settings, 2);
-      eval_wall_ms.push_back(1e3 * seconds_since(t0));
-      eval_cpu_ms.push_back(1e3 * (process_cpu_s() - p0));
+      std::vector<TrialOutcome> a, b, c;
+      trials_cpu_ms.push_back(process_cpu_ms([&] { a = run_trials(registry, {arm}, G, tasks, settings, 2); }));
+      order_cpu_ms.push_back(process_cpu_ms([&] { b = outcomes(run_study_jobs(*in_order, jobs, 0, {G})[0]); }));
+      lpt_cpu_ms.push_back(process_cpu_ms([&] { c = outcomes(run_study_jobs(*longest_first, jobs, 0, {G})[0]); }));
+      same_bits(a);
+      same_bits(b);
+      same_bits(c);
     }
-    const double ref = median(ref_ms), wall = median(eval_wall_ms), cpu = median(eval_cpu_ms);
-    std::printf("\n| quantity (median of %d interleaved rounds) | ms | ratio to the reference movement |\n"
-                "|---|---|---|\n", rounds);
+    const double ref = median(ref_ms);
+    const double trials_cpu = median(trials_cpu_ms) / 2, order_cpu = median(order_cpu_ms) / 2,
+                 lpt_cpu = median(lpt_cpu_ms) / 2;
+    std::printf("\n| quantity (median of %d interleaved rounds; all 12-task evaluations the same bits) | ms | "
+                "ratio to the reference movement |\n|---|---|---|\n", rounds);
     std::printf("| reference movement: closed form, CVODE difference-quotient Jacobian (thread CPU) | %.3f | 1 |\n", ref);
-    std::printf("| 12-task cost evaluation, default engine, 2 threads, wall | %.2f | %.2f |\n", wall, wall / ref);
-    std::printf("| the same, CPU of both threads / 2 | %.2f | %.2f |\n", cpu / 2, cpu / 2 / ref);
+    std::printf("| 12-task evaluation, run_trials (model built per evaluation, index order), 2 threads, process CPU / 2 "
+                "| %.2f | %.3f |\n", trials_cpu, trials_cpu / ref);
+    std::printf("| 12-task evaluation, study path (model built once), index order, 2 threads, process CPU / 2 "
+                "| %.2f | %.3f |\n", order_cpu, order_cpu / ref);
+    std::printf("| 12-task evaluation, study path, longest first, 2 threads, process CPU / 2 | %.2f | %.3f |\n",
+                lpt_cpu, lpt_cpu / ref);
     const double evals = 352801.0;  // faithful 24-parameter SA: 147 temperatures x 2400, + 1
-    std::printf("projected faithful 24-parameter SA (%.0f evaluations, 2 threads): %.1f min at the wall rate, "
-                "%.1f min at CPU / 2\n", evals, evals * wall / 6e4, evals * cpu / 2 / 6e4);
+    std::printf("projected faithful 24-parameter SA (%.0f evaluations, 2 threads, study path longest first): "
+                "%.1f min at CPU / 2\n", evals, evals * lpt_cpu / 6e4);
     if (!per_task) return;
-    // parallel_for hands out index i to the first thread that is free.
     std::vector<double> med(tasks.size());
     double sum = 0.0;
     std::printf("\n| task | start -> target (deg) | thread CPU ms (median) | ratio to the reference |\n|---|---|---|---|\n");
@@ -131,13 +176,28 @@ void issue26_ratio(const MuscleRegistry& registry, const Jagodnik2010ArmOptions&
       std::printf("| %zu | (%.0f, %.0f) -> (%.0f, %.0f) | %.3f | %.3f |\n", i, tasks[i].start_deg[0],
                   tasks[i].start_deg[1], tasks[i].target_deg[0], tasks[i].target_deg[1], med[i], med[i] / ref);
     }
-    double busy[2] = {0.0, 0.0};
-    for (double m : med) *std::min_element(busy, busy + 2) += m;
-    const double makespan = std::max(busy[0], busy[1]);
+    // parallel_for hands out the next index of the order to the first free thread.
+    auto makespan = [&](const std::vector<std::size_t>& order) {
+      double busy[2] = {0.0, 0.0};
+      for (std::size_t i : order) *std::min_element(busy, busy + 2) += med[i];
+      return std::max(busy[0], busy[1]);
+    };
+    std::vector<std::size_t> index_order(tasks.size());
+    for (std::size_t i = 0; i < tasks.size(); ++i) index_order[i] = i;
+    std::vector<std::size_t> lpt = index_order;
+    std::stable_sort(lpt.begin(), lpt.end(), [&](std::size_t x, std::size_t z) { return med[x] > med[z]; });
+    const double m_index = makespan(index_order), m_lpt = makespan(lpt);
     std::printf("sum of the 12 movements %.2f ms (%.3f x reference each on average); one-thread evaluation "
-                "(run_trials, incl. its model build) %.2f ms thread CPU; 2-thread makespan of the schedule on "
-                "these times %.2f ms = %.3f x reference (perfect balance %.2f ms = %.3f x)\n",
-                sum, sum / tasks.size() / ref, median(eval1_ms), makespan, makespan / ref, sum / 2, sum / 2 / ref);
+                "thread CPU: run_trials %.2f ms (%.2f ms above the sum), study path %.2f ms (%.2f ms above the sum)\n",
+                sum, sum / tasks.size() / ref, median(eval1_ms), median(eval1_ms) - sum, median(study1_ms),
+                median(study1_ms) - sum);
+    std::printf("2-thread makespan on these times: index order %.2f ms = %.3f x reference, longest first %.2f ms = "
+                "%.3f x, perfect balance %.2f ms = %.3f x\n",
+                m_index, m_index / ref, m_lpt, m_lpt / ref, sum / 2, sum / 2 / ref);
+    const double overhead = std::max(0.0, median(study1_ms) - sum);
+    std::printf("best estimate of the 2-thread wall time on two free cores (study path, longest first): makespan "
+                "+ serial overhead = %.2f ms = %.3f x reference; faithful SA %.1f min\n",
+                m_lpt + overhead, (m_lpt + overhead) / ref, evals * (m_lpt + overhead) / 6e4);
   }
 }  // namespace
 
@@ -155,8 +215,17 @@ int main(int argc, char** argv) {
   if (mode == "--profile") {
     const Eigen::MatrixXd G = two_parameter_gains(0.956134, 0.136090);
     const int n = argc > 2 ? std::max(1, std::atoi(argv[2])) : 300;
+    // The optimisers' path (studies/study), one thread.
+    const StudyConfig study_cfg = jagodnik2010_as_study(Jagodnik2010StudyConfig{}, registry);
+    const StudyJobs jobs(study_cfg, registry);
+    const auto evaluator = make_thread_evaluator(std::cref(jobs), 1);
     double cost = 0.0;
-    for (int i = 0; i < n; ++i) cost += pooled_cost(run_trials(registry, {arm}, G, tasks, settings, 1), 0.05).cost;
+    for (int i = 0; i < n; ++i) {
+      std::vector<TrialOutcome> trials;
+      const auto out = run_study_jobs(*evaluator, jobs, 0, {G});
+      for (const StudyTrial& t : out[0]) trials.push_back(t.outcome);
+      cost += pooled_cost(trials, 0.05).cost;
+    }
     std::printf("mean cost %.17g\n", cost / n);
     return 0;
   }

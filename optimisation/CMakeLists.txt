@@ -10,6 +10,7 @@ add_library(fesarm_optimisation STATIC
   problem.cpp
   parallel.cpp
   batch_evaluator.cpp
+  job_order.cpp
   process_group_common.cpp
   ${_fesarm_process_group}
   random.cpp

@@ -36,12 +36,12 @@ class ProcessGroup {
 
   // Root: an evaluator that spreads a map() over every rank, `threads` in
   // each (the others must be in serve() with the same job). At most one at
-  // a time.
-  virtual std::unique_ptr<BatchEvaluator> evaluator(Job job, int threads) = 0;
+  // a time. key: see batch_evaluator.h (longest first within each rank).
+  virtual std::unique_ptr<BatchEvaluator> evaluator(Job job, int threads, JobKey key = {}) = 0;
 
   // Other ranks: run the root's jobs until it releases them (end of the
   // run, or the root's error: the root reports it). Returns when released.
-  virtual void serve(const Job& job, int threads) = 0;
+  virtual void serve(const Job& job, int threads, const JobKey& key = {}) = 0;
 };
 
 // The group this process belongs to (see above). Throws BadInput (exit 2)

@@ -17,10 +17,10 @@ class SingleProcess final : public ProcessGroup {
   int size() const override { return 1; }
   std::string description() const override { return "one process"; }
   std::optional<std::string> broadcast(const std::string& text) override { return text; }
-  std::unique_ptr<BatchEvaluator> evaluator(Job job, int threads) override {
-    return make_thread_evaluator(std::move(job), threads);
+  std::unique_ptr<BatchEvaluator> evaluator(Job job, int threads, JobKey key = {}) override {
+    return make_thread_evaluator(std::move(job), threads, std::move(key));
   }
-  void serve(const Job&, int) override {}
+  void serve(const Job&, int, const JobKey& = {}) override {}
 };
 
 int positive_env(const char* name) {

@@ -138,8 +138,8 @@ class MpiGroup;
 
 class MpiEvaluator final : public BatchEvaluator {
  public:
-  MpiEvaluator(Job job, int threads, int size, double timeout_s)
-      : job_(std::move(job)), threads_(threads), size_(size), timeout_s_(timeout_s) {}
+  MpiEvaluator(Job job, JobKey key, int threads, int size, double timeout_s)
+      : job_(std::move(job)), key_(std::move(key)), threads_(threads), size_(size), timeout_s_(timeout_s) {}
 
   std::vector<JobOutput> map(const std::vector<JobInput>& inputs) override {
     const std::size_t count = inputs.size();
@@ -159,7 +159,7 @@ class MpiEvaluator final : public BatchEvaluator {
             "MPI_Isend");
     }
     std::exception_ptr error;
-    std::size_t failed = run_jobs(job_, inputs, 0, block_begin(1), threads_, out, &error);
+    std::size_t failed = run_jobs_longest_first(job_, key_, schedule_, inputs, 0, block_begin(1), threads_, out, &error);
     if (failed == block_begin(1)) failed = count;  // none of block 0
     for (int r = 1; r < size_; ++r) {
       const std::size_t b = block_begin(r), e = block_begin(r + 1);
@@ -191,6 +191,8 @@ class MpiEvaluator final : public BatchEvaluator {
 
  private:
   Job job_;
+  JobKey key_;
+  LongestFirst schedule_;  // of this rank's block
   int threads_;
   int size_;
   double timeout_s_;
@@ -230,12 +232,13 @@ class MpiGroup final : public ProcessGroup {
     return receive_chars(status);
   }
 
-  std::unique_ptr<BatchEvaluator> evaluator(Job job, int threads) override {
+  std::unique_ptr<BatchEvaluator> evaluator(Job job, int threads, JobKey key = {}) override {
     if (rank_ != 0) throw std::logic_error("ProcessGroup::evaluator on a worker rank");
-    return std::make_unique<MpiEvaluator>(std::move(job), threads, size_, timeout_s_);
+    return std::make_unique<MpiEvaluator>(std::move(job), std::move(key), threads, size_, timeout_s_);
   }
 
-  void serve(const Job& job, int threads) override {
+  void serve(const Job& job, int threads, const JobKey& key = {}) override {
+    LongestFirst schedule;
     if (rank_ == 0) throw std::logic_error("ProcessGroup::serve on rank 0");
     while (!released_) {
       // The root may compute for hours between two batches: no timeout here
@@ -255,7 +258,7 @@ class MpiGroup final : public ProcessGroup {
       const std::vector<JobInput> inputs = unpack(message, 1);
       std::vector<JobOutput> out(inputs.size());
       std::exception_ptr error;
-      const std::size_t failed = run_jobs(job, inputs, 0, inputs.size(), threads, out, &error);
+      const std::size_t failed = run_jobs_longest_first(job, key, schedule, inputs, 0, inputs.size(), threads, out, &error);
       if (failed < inputs.size()) {
         const std::string text = std::to_string(first + failed) + " " + error_text(error);
         check(MPI_Send(text.data(), static_cast<int>(text.size()), MPI_CHAR, 0, kTagError, MPI_COMM_WORLD),

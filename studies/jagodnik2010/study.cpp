@@ -12,6 +12,7 @@
 #include "optimisation/process_group.h"
 #include "studies/jagodnik2010/controller_structure.h"
 #include "studies/jagodnik2010/paper_values.h"
+#include "studies/jagodnik2010/trial_message.h"
 #include "studies/jagodnik2010/reach_config.h"
 #include "studies/jagodnik2010/seed_agreement.h"
 #include "studies/jagodnik2010/study_translation.h"
@@ -322,7 +323,7 @@ int run_jagodnik2010_study(const std::string& config_path, const std::string& ou
   group->broadcast(read_file(config_path));
   const StudyConfig study_cfg = jagodnik2010_as_study(cfg, registry);
   const StudyJobs jobs(study_cfg, registry);
-  const std::unique_ptr<BatchEvaluator> evaluator = group->evaluator(std::cref(jobs), cfg.threads);
+  const std::unique_ptr<BatchEvaluator> evaluator = group->evaluator(std::cref(jobs), cfg.threads, trial_request_kind);
   if (group->size() > 1)
     std::fprintf(stderr, "== %s, %d threads each: trials spread over %d workers\n", group->description().c_str(),
                  cfg.threads, evaluator->workers());

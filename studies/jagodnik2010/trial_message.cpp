@@ -32,6 +32,11 @@ TrialRequest decode_trial_request(const std::vector<double>& d) {
   return r;
 }
 
+std::size_t trial_request_kind(const std::vector<double>& d) {
+  if (d.size() < 2 || !(d[0] >= 0.0 && d[0] < 4294967296.0) || !(d[1] >= 0.0 && d[1] < 4294967296.0)) return 0;
+  return (static_cast<std::size_t>(d[0]) << 32) | static_cast<std::size_t>(d[1]);
+}
+
 std::vector<double> encode(const TrialOutcome& o) {
   const ReachingMetrics& m = o.metrics;
   std::vector<double> d;

@@ -20,6 +20,10 @@ struct TrialRequest {
 };
 std::vector<double> encode(const TrialRequest& request);
 TrialRequest decode_trial_request(const std::vector<double>& data);  // throws std::invalid_argument
+// The movement an encoded request asks for, (test, task) as one number,
+// without decoding the gains: requests of one kind cost about the same
+// (batch_evaluator.h's JobKey). 0 for a malformed request (decode rejects it).
+std::size_t trial_request_kind(const std::vector<double>& data);
 
 // The error text of a failed integration is not carried (no output uses it).
 std::vector<double> encode(const TrialOutcome& outcome);

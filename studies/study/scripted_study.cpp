@@ -10,6 +10,7 @@
 #include "engine/atomic_file.h"
 #include "studies/output_directory.h"
 #include "studies/plot_script.h"
+#include "studies/jagodnik2010/trial_message.h"
 #include "studies/problem_file.h"
 #include "studies/stop_signal.h"
 #include "studies/study/seed_agreement.h"
@@ -125,7 +126,7 @@ int run_study(const std::string& config_path, const std::string& out_dir, const 
   // The other ranks parse the very text rank 0 read.
   group->broadcast(read_file(config_path));
   const StudyJobs jobs(cfg, registry);
-  const std::unique_ptr<BatchEvaluator> evaluator = group->evaluator(std::cref(jobs), cfg.threads);
+  const std::unique_ptr<BatchEvaluator> evaluator = group->evaluator(std::cref(jobs), cfg.threads, trial_request_kind);
   if (group->size() > 1)
     std::fprintf(stderr, "== %s, %d threads each: movements spread over %d workers\n", group->description().c_str(),
                  cfg.threads, evaluator->workers());

@@ -1,6 +1,7 @@
 #include "studies/study/study_ranks.h"
 
 #include "studies/exit_codes.h"
+#include "studies/jagodnik2010/trial_message.h"
 #include "studies/stop_signal.h"
 #include "studies/study/study_jobs.h"
 
@@ -15,7 +16,7 @@ int serve_study_movements(ProcessGroup& group, const std::string& config_path,
   register_builtin_muscles(registry);
   const StudyConfig cfg = read(Config::from_string(*text, config_path, overrides), registry);
   const StudyJobs jobs(cfg, registry);
-  group.serve(std::cref(jobs), cfg.threads);
+  group.serve(std::cref(jobs), cfg.threads, trial_request_kind);
   return kExitSuccess;
 }
 

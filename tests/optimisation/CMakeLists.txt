@@ -1,5 +1,6 @@
 fesarm_add_test(test_optimisation
   test_parallel.cpp
+  test_job_order.cpp
   test_checkpoint.cpp
   test_simulated_annealing.cpp
   test_cmaes.cpp
