@@ -40,6 +40,7 @@ struct Content {
   bool blocks_2_border_4 = false;    // the Jagodnik arm's shape: compile-time kernels
   long fallbacks = 0;
   sunindextype last_flag = 0;
+  SUNMatrix factored = nullptr;      // the matrix of the last successful setup (checked by matches() then)
 };
 
 Content& content(SUNLinearSolver S) { return *static_cast<Content*>(S->content); }
@@ -158,16 +159,21 @@ int setup(SUNLinearSolver S, SUNMatrix A) {
     flag = dense_lu_factor(a, c.n, c.dense_pivots.data());
   }
   c.last_flag = flag;
+  c.factored = flag == 0 ? A : nullptr;
   return flag > 0 ? SUNLS_LUFACT_FAIL : SUNLS_SUCCESS;  // > 0: singular, recoverable
 }
 
 int solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, realtype /*tol*/) {
   if (!S || !A || !x || !b) return SUNLS_MEM_NULL;
   Content& c = content(S);
-  if (!matches(S, A) || N_VGetLength(x) != c.n || N_VGetArrayPointer(x) == nullptr)
+  // A dense matrix keeps its size and data: the one checked at setup needs
+  // no new check (four library calls per solve otherwise).
+  if ((A != c.factored && !matches(S, A)) || N_VGetLength(x) != c.n || N_VGetLength(b) != c.n)
     return static_cast<int>(c.last_flag = SUNLS_ILL_INPUT);
-  N_VScale(1.0, b, x);  // x = b
   double* v = N_VGetArrayPointer(x);
+  const double* bv = N_VGetArrayPointer(b);
+  if (!v || !bv) return static_cast<int>(c.last_flag = SUNLS_ILL_INPUT);
+  if (v != bv) std::copy(bv, bv + c.n, v);  // x = b (N_VScale(1, b, x) copies, bit for bit)
   const double* a = SUNDenseMatrix_Data(A);
   if (c.dense) {
     dense_lu_solve(a, c.n, c.dense_pivots.data(), v);

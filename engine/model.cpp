@@ -21,6 +21,7 @@ std::shared_ptr<const Model> build_model(ModelSpec spec) {
   m->system_->realizeModel(m->default_state_);
   m->nq_ = m->default_state_.getNQ();
   m->nu_ = m->default_state_.getNU();
+  m->has_constraints_ = m->matter_.getNumConstraints() > 0;
   if (spec.allow_pin_tree_dynamics)
     m->pin_tree_ = extract_pin_tree(*m->system_, m->matter_, m->default_state_);
   if (spec.allow_pin_tree_dynamics && m->matter_.getNumConstraints() > 0 && spec.coordinates &&

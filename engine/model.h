@@ -86,7 +86,9 @@ class Model {
   // Coordinates seen by controllers: nu without a map.
   int num_coordinates() const { return static_cast<int>(coordinate_names_.size()); }
   const CoordinateMap* coordinate_map() const { return coordinate_map_.get(); }
-  bool has_constraints() const { return matter_.getNumConstraints() > 0; }
+  // Counted once at build (Simbody's count costs a dynamic_cast; the
+  // engine asks at every output sample).
+  bool has_constraints() const { return has_constraints_; }
   double constraint_tolerance() const { return constraint_tolerance_; }
   const std::vector<JointFriction>& friction() const { return friction_; }
   // True if some joint has stick-slip friction with T > 0 (then the arm has
@@ -118,6 +120,7 @@ class Model {
   double constraint_tolerance_ = 1e-10;
   std::vector<JointFriction> friction_;
   bool has_stick_slip_ = false;
+  bool has_constraints_ = false;
   std::map<std::string, double> parameters_;
   std::optional<PinTree> pin_tree_;
   std::optional<PinTree> reduced_tree_;

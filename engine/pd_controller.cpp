@@ -28,19 +28,28 @@ void PDController::compute(const ControllerInput& in, ControllerOutput& out) con
   const bool integral = integral_gains_.cols() > 0;
   // eq. (3), Jagodnik 2010: u = G (s - s0), s0 = (targets, 0). Loops rather
   // than Eigen products: the product of a matrix with an expression
-  // (q - target) evaluates it into a heap temporary on every call.
+  // (q - target) evaluates it into a heap temporary on every call. Local
+  // pointers: the stores to the excitation could alias the members, which
+  // the compiler would reload after every store otherwise.
+  const double* __restrict G = gains_.data();
+  const double* __restrict K = integral_gains_.data();
+  const double* __restrict q = in.q.data();
+  const double* __restrict u = in.u.data();
+  const double* __restrict target = target_.data();
+  const double* __restrict x = in.x;
+  double* __restrict excitation = out.excitation.data();
   for (Eigen::Index i = 0; i < m; ++i) {
     double e = 0.0;
-    for (Eigen::Index j = 0; j < n; ++j) e += gains_(i, j) * (in.q[j] - target_[j]);
+    for (Eigen::Index j = 0; j < n; ++j) e += G[i + m * j] * (q[j] - target[j]);
     double d = 0.0;
-    for (Eigen::Index j = 0; j < n; ++j) d += gains_(i, n + j) * in.u[j];
+    for (Eigen::Index j = 0; j < n; ++j) d += G[i + m * (n + j)] * u[j];
     e += d;
     if (integral) {
-      double x = 0.0;
-      for (Eigen::Index j = 0; j < n; ++j) x += integral_gains_(i, j) * in.x[j];
-      e += x;
+      double xi = 0.0;
+      for (Eigen::Index j = 0; j < n; ++j) xi += K[i + integral_gains_.rows() * j] * x[j];
+      e += xi;
     }
-    out.excitation[i] = e < 0.0 ? 0.0 : (e > 1.0 ? 1.0 : e);  // cwiseMax(0).cwiseMin(1)
+    excitation[i] = e < 0.0 ? 0.0 : (e > 1.0 ? 1.0 : e);  // cwiseMax(0).cwiseMin(1)
   }
 }
 
