@@ -194,10 +194,16 @@ void issue26_ratio(const MuscleRegistry& registry, const Jagodnik2010ArmOptions&
     std::printf("2-thread makespan on these times: index order %.2f ms = %.3f x reference, longest first %.2f ms = "
                 "%.3f x, perfect balance %.2f ms = %.3f x\n",
                 m_index, m_index / ref, m_lpt, m_lpt / ref, sum / 2, sum / 2 / ref);
-    const double overhead = std::max(0.0, median(study1_ms) - sum);
-    std::printf("best estimate of the 2-thread wall time on two free cores (study path, longest first): makespan "
-                "+ serial overhead = %.2f ms = %.3f x reference; faithful SA %.1f min\n",
-                m_lpt + overhead, (m_lpt + overhead) / ref, evals * (m_lpt + overhead) / 6e4);
+    // The study path's cost above the movements (the per-job observer,
+    // request decoding, the root's encoding): as if all serial (added to the
+    // makespan: an upper bound) and as if all per job (each movement scaled
+    // by one-thread study evaluation / sum of the movements).
+    const double overhead = std::max(0.0, median(study1_ms) - sum), scale = median(study1_ms) / sum;
+    std::printf("estimated 2-thread wall time on two free cores (study path, longest first): makespan x %.4f "
+                "(overhead per job) = %.2f ms = %.3f x reference, faithful SA %.1f min; makespan + overhead (all "
+                "serial, upper bound) = %.2f ms = %.3f x, SA %.1f min\n",
+                scale, m_lpt * scale, m_lpt * scale / ref, evals * m_lpt * scale / 6e4, m_lpt + overhead,
+                (m_lpt + overhead) / ref, evals * (m_lpt + overhead) / 6e4);
   }
 }  // namespace
 

@@ -42,6 +42,7 @@ class McLean2003Muscle final : public MuscleModel {
   double force_length_derivative_N_per_m(const double* x, const MusclePathState& path) const override;
   void equilibrium_states(double activation, double length_m, double* x) const override;
   MuscleOutputs outputs(const double* x, const MusclePathState& path) const override;
+  double activation_output(const double* x, const MusclePathState&) const override { return x[0]; }
 
   // Normalised series-elastic force at fibre length lce (Lceopt units).
   double tendon_force_norm(double lce_norm, double length_m) const;

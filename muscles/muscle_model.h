@@ -78,6 +78,12 @@ class MuscleModel {
                                   double* x) const = 0;
 
   virtual MuscleOutputs outputs(const double* x, const MusclePathState& path) const = 0;
+  // outputs(x, path).activation alone, bit for bit; models whose activation
+  // is a state override it (no force evaluation: observers that need only
+  // the activation call it at every output sample).
+  virtual double activation_output(const double* x, const MusclePathState& path) const {
+    return outputs(x, path).activation;
+  }
 };
 
 }  // namespace fesarm

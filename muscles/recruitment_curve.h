@@ -55,6 +55,9 @@ class RecruitedMuscle final : public MuscleModel {
   MuscleOutputs outputs(const double* x, const MusclePathState& path) const override {
     return inner_->outputs(x, path);
   }
+  double activation_output(const double* x, const MusclePathState& path) const override {
+    return inner_->activation_output(x, path);
+  }
 
  private:
   std::unique_ptr<MuscleModel> inner_;

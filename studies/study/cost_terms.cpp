@@ -17,9 +17,9 @@ void ExtraMetricsObserver::on_sample(double t, const ArmSystem& system, const do
   const Data& d = system.data();
   const Model& model = system.model();
   for (int i = 0; i < model.num_muscles(); ++i) {
-    const MuscleOutputs o = model.muscle(i).outputs(y + system.muscle_offset() + model.muscle_state_offset(i),
-                                                    {d.muscle_length_m[i], d.muscle_speed_mps[i]});
-    m_.peak_activation = std::max(m_.peak_activation, o.activation);
+    const double a = model.muscle(i).activation_output(y + system.muscle_offset() + model.muscle_state_offset(i),
+                                                       {d.muscle_length_m[i], d.muscle_speed_mps[i]});
+    m_.peak_activation = std::max(m_.peak_activation, a);
   }
   bool inside = true;
   for (Eigen::Index j = 0; j < target_.size(); ++j)
