@@ -380,3 +380,21 @@ TEST_CASE("Millard 2012 implicit residual under IDA agrees with CVODE's velocity
   CHECK(ida[0] == Approx(cvode[0]).margin(1e-2));
   CHECK(ida[1] == Approx(cvode[1]).margin(1e-2));
 }
+
+TEST_CASE("activation_output is outputs().activation, bit for bit, for every built-in muscle type",
+          "[muscle][outputs]") {
+  MuscleRegistry registry;
+  register_builtin_muscles(registry);
+  for (const std::string& type : registry.names()) {
+    auto m = registry.make(type, kBiceps, {});
+    std::vector<double> x(static_cast<std::size_t>(m->num_states()));
+    for (double a : {0.0, 0.3, 1.0})
+      for (double L : {0.35, 0.40}) {
+        INFO(type << " a = " << a << " L = " << L);
+        m->equilibrium_states(a, L, x.data());
+        if (!x.empty()) x[0] = 0.5 * x[0] + 0.1;  // off equilibrium
+        const MusclePathState path{L, 0.02};
+        CHECK(m->activation_output(x.data(), path) == m->outputs(x.data(), path).activation);
+      }
+  }
+}
