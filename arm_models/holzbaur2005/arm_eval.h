@@ -252,15 +252,16 @@ T muscle_length(const HolzbaurArm& arm, int muscle, const Kinematics<T>& k, unsi
       throw std::logic_error("holzbaur2005: muscle_length needs eval_wrap_frames first");
     // attempt 0: OpenSim's passes. attempt 1 (fesarm's rule, issue 22, docs/
     // holzbaur2005.md "Multi-pass loop"): if they end in a cycle -- the last
-    // pass still changed the length by >= 0.5 mm -- in which an unconstrained
-    // wrap object found another wrap's tangent point inside it, the path is
-    // that of one pass (each PathWrap once, in order). In such a cycle a wrap
-    // is placed against a tangent point that the other wrap, now disengaged,
-    // no longer has (stale), and that point came from a tangent solve from a
-    // point just outside a sphere, whose position moves like the square root
-    // of the clearance: OpenSim's 8th pass is then steep (moment arms of
-    // metres, DELT3 over delt3hum + TMAJ_LAT_PEC_CORBhh, PECM3 over PEC3hum +
-    // PEC23hh); one pass has no stale point.
+    // pass still changed the length by >= 0.5 mm -- in which, within the last
+    // four passes, a wrap W wrapped a segment ending at a tangent point of an
+    // unconstrained wrap V, and V found a tangent point of W inside itself,
+    // the path is that of one pass (each PathWrap once, in order). In such a
+    // cycle W is placed against a tangent point that V, disengaged by W's
+    // point inside it, no longer has (stale), and that point came from a
+    // tangent solve from a point just outside V, whose position moves like the
+    // square root of the clearance: OpenSim's 8th pass is then steep (moment
+    // arms of metres: DELT3 over delt3hum + TMAJ_LAT_PEC_CORBhh, PECM3 over
+    // PEC3hum + PEC23hh); one pass has no stale point.
     for (int attempt = 0; attempt < 2; ++attempt) {
     const int max_iter = (nw < 2 || attempt == 1) ? 1 : 8;
     bool converged = max_iter == 1;
@@ -270,7 +271,9 @@ T muscle_length(const HolzbaurArm& arm, int muscle, const Kinematics<T>& k, unsi
       if (memory) taken.assign(static_cast<std::size_t>(nw), WrapBranch{});
     }
     double last_length = 1e300;
-    unsigned inside_at_tangent = 0, wrapped_at_tangent = 0;  // per PathWrap, in the last 4 passes
+    // per PathWrap, in the last 4 passes: bit v of wrapped_from[w]: w wrapped a segment ending at v's tangent
+    // point; bit w of encloses[v]: v (unconstrained) found w's tangent point inside it
+    std::array<unsigned, 32> wrapped_from{}, encloses{};
     for (int kk = 0; kk < max_iter; ++kk) {
       for (int oi = 0; oi < nw; ++oi) {
         const int wi = order[static_cast<std::size_t>(oi)];
@@ -314,10 +317,10 @@ T muscle_length(const HolzbaurArm& arm, int muscle, const Kinematics<T>& k, unsi
           const WrapHit<double> h =
               wrap_in_frame(wo, X_WT_value * av, X_WT_value * bv, prev, memory ? &branch : nullptr);
           result[oi] = h.code;
-          if (wo.wrap_sign == 0 && kk >= max_iter - 4 && (a.wrap >= 0 || b.wrap >= 0)) {
-            // a segment ending at another wrap's tangent point: inside this unconstrained object, or wrapped over it
-            if (h.code == WrapCode::InsideRadius) inside_at_tangent |= 1u << wi;
-            if (h.code == WrapCode::Wrapped || h.code == WrapCode::Mandatory) wrapped_at_tangent |= 1u << wi;
+          const int owner = a.wrap >= 0 ? a.wrap : b.wrap;  // the wrap whose tangent point ends this segment
+          if (owner >= 0 && kk >= max_iter - 4) {
+            if (h.code == WrapCode::Wrapped || h.code == WrapCode::Mandatory) wrapped_from[static_cast<std::size_t>(wi)] |= 1u << owner;
+            if (h.code == WrapCode::InsideRadius && wo.wrap_sign == 0) encloses[static_cast<std::size_t>(wi)] |= 1u << owner;
           }
           if (h.code == WrapCode::Mandatory) { best_at = p1; best_branch = branch; found = true; break; }
           if (h.code == WrapCode::Wrapped) {
@@ -351,7 +354,12 @@ T muscle_length(const HolzbaurArm& arm, int muscle, const Kinematics<T>& k, unsi
           if (path[j].wrap == 0) { path.erase(path.begin() + static_cast<long>(j), path.begin() + static_cast<long>(j) + 2); break; }
       }
     }
-    if (converged || (inside_at_tangent & wrapped_at_tangent) == 0) break;
+    if (converged) break;
+    bool stale = false;
+    for (int v = 0; v < nw && !stale; ++v)
+      for (int w = 0; w < nw && !stale; ++w)
+        stale = (encloses[static_cast<std::size_t>(v)] >> w & 1u) && (wrapped_from[static_cast<std::size_t>(w)] >> v & 1u);
+    if (!stale) break;
     }
   }
   unsigned in_path = 0;

@@ -178,6 +178,9 @@ TEST_CASE("holzbaur2005_sweeps_match_opensim", "[holzbaur2005][reference]") {
 // (posture 189: OpenSim's tangent-point solver reaches the other tangent
 // point), DELT3 (the same solver basin, and three rows where OpenSim is
 // shorter than the straight line, unexplained), PECM1 (PEC12hum / PEC1hh).
+// PECM3 is checked against the issue's per-muscle 2 mm (1.435 mm measured):
+// since the stale-point cycle rule (arm_eval.h) its row 217, where OpenSim's
+// 8 passes end in a PEC3hum/PEC23hh 2-cycle, is one pass (15.7 mm off).
 TEST_CASE("holzbaur2005_random_postures_match_opensim_except_open_muscles", "[holzbaur2005][reference]") {
   const Comparison c = compare_with_opensim("random_", "random");
   CHECK(c.len_rows > 1900);
@@ -186,7 +189,7 @@ TEST_CASE("holzbaur2005_random_postures_match_opensim_except_open_muscles", "[ho
   int checked = 0;
   for (const auto& [name, m] : c.muscle) {
     INFO(name);
-    if (!is_in(open_length, name)) { CHECK(rms(m.len_err) < 1e-3); ++checked; }
+    if (!is_in(open_length, name)) { CHECK(rms(m.len_err) < (name == "PECM3" ? 2e-3 : 1e-3)); ++checked; }
     CHECK(rms(m.ma_err) < 1e-3);
     ++checked;
   }
@@ -408,7 +411,7 @@ TEST_CASE("holzbaur2005_random_rows_branch_alternatives", "[.][issue22-branches]
 // Checked: no spike in any muscle outside the open set below (before issue 22
 // the midpoint c1 gave DELT3 18.8 m, PECM1 720 m, BIClong 5.2 m). Open, and
 // reported: LAT1-3 (constrained cylinders and sphere flip sides, and cycles of
-// the multi-pass loop among them: jumps and spikes), PECM1 (one posture, PEC12hum) and PECM3 (PEC3hum); the full issue
+// the multi-pass loop among them: jumps and spikes) and PECM1 (one posture, PEC1hh); the full issue
 // target (no spike anywhere, no inconsistent step) is the hidden
 // [issue22-targets] check at the end (fails today; run by hand).
 namespace {
@@ -524,7 +527,9 @@ GuardResult run_continuity_guard() {
   // up to 9.9 m) were cycles of the multi-pass loop over delt3hum and
   // TMAJ_LAT_PEC_CORBhh, not the ellipsoid c1; fesarm's cycle rule
   // (arm_eval.h, muscle_length) takes one pass there (docs/holzbaur2005.md).
-  const std::vector<std::string> open = {"LAT1", "LAT2", "LAT3", "PECM1", "PECM3"};
+  // PECM3 closed (issue 22, seventh session): its 2 spike postures (0.21 m) were
+  // PEC3hum wrapped against a stale PEC23hh tangent point, the same rule.
+  const std::vector<std::string> open = {"LAT1", "LAT2", "LAT3", "PECM1"};
   int closed_spikes = 0;
   for (const auto& [m, v] : spikes)
     if (std::find(open.begin(), open.end(), m) == open.end()) closed_spikes += v.first;
@@ -546,24 +551,32 @@ TEST_CASE("holzbaur2005_continuity_guard_over_the_range_of_motion", "[holzbaur20
   CHECK(continuity_guard().switches > 0);
 }
 
-// The multi-pass loop's cycle rule (issue 22, sixth session; arm_eval.h
-// muscle_length): at the two guard postures where DELT3 had moment arms of
-// 2.0 and 9.9 m (OpenSim's 8 passes over delt3hum and TMAJ_LAT_PEC_CORBhh end
-// in a cycle whose last state wraps delt3hum from a stale sphere tangent
-// point), the moment arms are bounded and equal -dL/dq by central differences.
+// The multi-pass loop's cycle rule (issue 22, sixth and seventh sessions;
+// arm_eval.h muscle_length): at the two guard postures where DELT3 had moment
+// arms of 2.0 and 9.9 m (OpenSim's 8 passes over delt3hum and
+// TMAJ_LAT_PEC_CORBhh end in a cycle whose last state wraps delt3hum from a
+// stale sphere tangent point) and the two where PECM3 had 0.15 and 0.21 m
+// (PEC3hum wrapped from a stale PEC23hh tangent point), the moment arms are
+// bounded and equal -dL/dq by central differences.
 TEST_CASE("holzbaur2005_multipass_cycle_takes_one_pass", "[holzbaur2005][wrap]") {
   fesarm::HolzbaurArmOptions o;
   o.osim_path = fesarm::holzbaur2005_default_osim_path();
   const auto arm = fesarm::HolzbaurArm::load(o);
   auto data = fesarm::make_holzbaur_data(*arm);
-  const int i = arm->muscle_index("DELT3");
-  REQUIRE(i >= 0);
-  const double postures[2][5] = {
-      {2.1747869000265583, 2.6024065381129144, 0.1730664932858518, 0.35137784167763725, 0.4262496745881304},
-      {1.5552401162989375, 2.5334264753772442, -1.1894489285913119, 1.9560107305691636, -1.3662983107654156}};
-  for (const auto& p : postures) {
+  struct Case {
+    const char* muscle;
+    double q[5];
+  };
+  const Case cases[4] = {
+      {"DELT3", {2.1747869000265583, 2.6024065381129144, 0.1730664932858518, 0.35137784167763725, 0.4262496745881304}},
+      {"DELT3", {1.5552401162989375, 2.5334264753772442, -1.1894489285913119, 1.9560107305691636, -1.3662983107654156}},
+      {"PECM3", {-1.4654831123757128, 2.7058255038665062, 0.25449673835699393, 0.95312367304982371, 0.61792703102990199}},
+      {"PECM3", {-1.4686199879637074, 2.7248738681448219, 0.26683866749486296, 1.6359565059702268, -1.5000769926944648}}};
+  for (const auto& c : cases) {
+    const int i = arm->muscle_index(c.muscle);
+    REQUIRE(i >= 0);
     Eigen::VectorXd q(5);
-    for (int j = 0; j < 5; ++j) q[j] = p[j];
+    for (int j = 0; j < 5; ++j) q[j] = c.q[j];
     fesarm::compute_muscle_geometry(*arm, data, q);
     const Eigen::VectorXd R = data.moment_arm_m.row(i).transpose();
     for (int j = 0; j < 5; ++j) {
@@ -571,7 +584,7 @@ TEST_CASE("holzbaur2005_multipass_cycle_takes_one_pass", "[holzbaur2005][wrap]")
       qp[j] += 1e-6;
       qm[j] -= 1e-6;
       const double fd = -(fesarm::muscle_lengths_m(*arm, data, qp)[i] - fesarm::muscle_lengths_m(*arm, data, qm)[i]) / 2e-6;
-      INFO("dof " << j << " R " << R[j] << " fd " << fd);
+      INFO(c.muscle << " dof " << j << " R " << R[j] << " fd " << fd);
       CHECK(std::fabs(R[j]) < 0.15);
       CHECK(std::fabs(R[j] - fd) < 2e-6);
     }
