@@ -59,6 +59,12 @@ inline double value_of(double x) { return x; }
 template <class T, int N>
 double value_of(const Dual<T, N>& x) { return value_of(x.v); }
 
+// Set the plain value of x (the innermost v), keep every derivative: the
+// value of a root found in double, its derivatives from Newton steps in T.
+inline void set_value(double& x, double v) { x = v; }
+template <class T, int N>
+void set_value(Dual<T, N>& x, double v) { set_value(x.v, v); }
+
 // f(a) with f'(a.v) = df: chain rule.
 template <class T, int N>
 Dual<T, N> chain(const Dual<T, N>& a, const T& f, const T& df) {

@@ -762,23 +762,44 @@ WrapHit<T> wrap_torus(const V3<T>& p1, const V3<T>& p2, double R, double rt, int
     if (f < fbest) { fbest = f; best = phi; }
   }
   if (fbest == 1e300) return WrapHit<T>{};
-  // Newton on g(phi) = d(dist2)/dphi / 2 = e . c' (e is normal to d), in T so
-  // that phi carries its exact (implicit-function) derivatives.
-  T phi = T(best);
+  // Newton on g(phi) = d(dist2)/dphi / 2 = e . c' (e is normal to d), in
+  // double to convergence; then newton_steps_for_derivatives<T>() steps in T
+  // from the converged phi* (implicit function theorem: dphi/dp = -g_p / g_phi
+  // at g = 0), whose value is reset to phi* so that the length is that of the
+  // double search.
+  const double ddv = dot(dv, dv);
+  double phiv = best;
   int extra = 0;
   for (int it = 0; it < 40 && extra < 3; ++it) {
-    const V3<T> c(R * cos(phi), R * sin(phi), T(0.0));
-    const V3<T> c1(-R * sin(phi), R * cos(phi), T(0.0));
-    const V3<T> c2(-R * cos(phi), -R * sin(phi), T(0.0));
-    const V3<T> w = c - p1;
-    const V3<T> e = w - (dot(w, d) / dd) * d;
-    const V3<T> e1 = c1 - (dot(c1, d) / dd) * d;
-    const T g = dot(e, c1);
-    const T H = dot(e1, c1) + dot(e, c2);
-    if (!(value_of(H) > 0.0)) break;
-    const T step = g / H;
-    phi = phi - step;
-    if (std::fabs(value_of(step)) < 1e-13) ++extra;
+    const double cp = std::cos(phiv), sp = std::sin(phiv);
+    const V3<double> c(R * cp, R * sp, 0.0);
+    const V3<double> c1(-R * sp, R * cp, 0.0);
+    const V3<double> c2(-R * cp, -R * sp, 0.0);
+    const V3<double> w = c - pv;
+    const V3<double> e = w - (dot(w, dv) / ddv) * dv;
+    const V3<double> e1 = c1 - (dot(c1, dv) / ddv) * dv;
+    const double g = dot(e, c1);
+    const double H = dot(e1, c1) + dot(e, c2);
+    if (!(H > 0.0)) break;
+    const double step = g / H;
+    phiv = phiv - step;
+    if (std::fabs(step) < 1e-13) ++extra;
+  }
+  T phi = T(phiv);
+  if (!std::is_same<T, double>::value) {
+    for (int it = 0; it < detail::newton_steps_for_derivatives<T>(); ++it) {
+      const T cp = cos(phi), sp = sin(phi);
+      const V3<T> c(R * cp, R * sp, T(0.0));
+      const V3<T> c1(-R * sp, R * cp, T(0.0));
+      const V3<T> c2(-R * cp, -R * sp, T(0.0));
+      const V3<T> w = c - p1;
+      const V3<T> e = w - (dot(w, d) / dd) * d;
+      const V3<T> e1 = c1 - (dot(c1, d) / dd) * d;
+      const T H = dot(e1, c1) + dot(e, c2);
+      if (!(value_of(H) > 0.0)) break;
+      phi = phi - dot(e, c1) / H;
+    }
+    set_value(phi, phiv);
   }
   // Cylinder frame: origin c on the ring, x towards the torus axis, y = -z_torus, z = x cross y.
   const V3<T> c(R * cos(phi), R * sin(phi), T(0.0));
