@@ -243,6 +243,68 @@ WrapHit<T> wrap_sphere(const V3<T>& p1, const V3<T>& p2, double R, int wrap_axis
 }
 
 namespace detail {
+// 16-point Gauss-Legendre sum of |s .* rho (-sin phi e1 + cos phi e2)| at
+// phi = mid + x_k half (wrap_over_plane's section length, before the factor
+// half). Generic scalar: evaluated in T.
+template <class T>
+T gl16_section_sum(const T& mid, const T& half, const T& rho, const V3<T>& e1, const V3<T>& e2, const V3<double>& s) {
+  using std::sin; using std::cos;
+  const double* xg = gl16_nodes();
+  const double* wg = gl16_weights();
+  T sum = T(0.0);
+  for (int k = 0; k < 8; ++k) {
+    for (int sgn = -1; sgn <= 1; sgn += 2) {
+      const T phi = mid + (sgn * xg[k]) * half;
+      sum = sum + wg[k] * norm(scaled(rho * ((-sin(phi)) * e1 + cos(phi) * e2), s));
+    }
+  }
+  return sum;
+}
+// First derivatives (Dual<double, N>): the value by the same double
+// operations as the generic sum (bit-identical), the derivatives by the chain
+// rule through six scalars: with a = |s.*e1|^2, b = (s.*e1).(s.*e2),
+// c = |s.*e2|^2, the integrand is f = rho sqrt(Q), Q = a S^2 - 2 b S C + c C^2
+// (S, C = sin, cos phi), so df = sqrt(Q) drho + rho / (2 sqrt(Q)) (S^2 da -
+// 2 S C db + C^2 dc + Q' (dmid + x dhalf)), Q' = dQ/dphi; the nodes run in
+// double and the N-vectors are combined once.
+template <int N>
+Dual<double, N> gl16_section_sum(const Dual<double, N>& mid, const Dual<double, N>& half, const Dual<double, N>& rho,
+                                 const V3<Dual<double, N>>& e1, const V3<Dual<double, N>>& e2, const V3<double>& s) {
+  using D = Dual<double, N>;
+  const double* xg = gl16_nodes();
+  const double* wg = gl16_weights();
+  const V3<D> se1 = scaled(e1, s), se2 = scaled(e2, s);
+  const D a = dot(se1, se1), b = dot(se1, se2), c = dot(se2, se2);
+  const V3<double> e1v = value_of(e1), e2v = value_of(e2);
+  const double midv = mid.v, halfv = half.v, rhov = rho.v;
+  double sum = 0.0, k_rho = 0.0, k_a = 0.0, k_b = 0.0, k_c = 0.0, k_mid = 0.0, k_half = 0.0;
+  for (int k = 0; k < 8; ++k) {
+    for (int sgn = -1; sgn <= 1; sgn += 2) {
+      const double x = sgn * xg[k];
+      const double phi = midv + x * halfv;
+      const double S = std::sin(phi), C = std::cos(phi);
+      sum = sum + wg[k] * norm(scaled(rhov * ((-S) * e1v + C * e2v), s));
+      const double Q = a.v * S * S - 2.0 * b.v * S * C + c.v * C * C;
+      const double sq = std::sqrt(Q);
+      const double g = wg[k] * rhov / (2.0 * sq);
+      const double dQ = 2.0 * (a.v - c.v) * S * C - 2.0 * b.v * (C * C - S * S);
+      k_rho += wg[k] * sq;
+      k_a += g * S * S;
+      k_b -= 2.0 * g * S * C;
+      k_c += g * C * C;
+      k_mid += g * dQ;
+      k_half += g * dQ * x;
+    }
+  }
+  D r(sum);
+  for (int i = 0; i < N; ++i)
+    r.d[static_cast<std::size_t>(i)] = k_rho * rho.d[i] + k_a * a.d[i] + k_b * b.d[i] + k_c * c.d[i] +
+                                       k_mid * mid.d[i] + k_half * half.d[i];
+  return r;
+}
+}  // namespace detail
+
+namespace detail {
 // The path of p1-p2 (scaled: u1, u2 outside the unit sphere) over the
 // ellipsoid of semi-axes s, in the plane through u1, u2 and the surface point
 // cu (scaled, on the unit sphere), over cu's side of the chord. Under
@@ -276,17 +338,8 @@ WrapHit<T> wrap_over_plane(const V3<T>& u1, const V3<T>& u2, const V3<T>& cu, co
   const T sweep = -sg * mag;
   h.r1 = scaled(cc + rho * (cos(phi1) * e1 + sin(phi1) * e2), s);
   h.r2 = scaled(cc + rho * (cos(phi1 + sweep) * e1 + sin(phi1 + sweep) * e2), s);
-  const double* xg = gl16_nodes();
-  const double* wg = gl16_weights();
-  T sum = T(0.0);
   const T half = 0.5 * sweep, mid = phi1 + half;
-  for (int k = 0; k < 8; ++k) {
-    for (int sgn = -1; sgn <= 1; sgn += 2) {
-      const T phi = mid + (sgn * xg[k]) * half;
-      sum = sum + wg[k] * norm(scaled(rho * ((-sin(phi)) * e1 + cos(phi) * e2), s));
-    }
-  }
-  h.arc_m = sum * (0.5 * mag);
+  h.arc_m = gl16_section_sum(mid, half, rho, e1, e2, s) * (0.5 * mag);
   h.code = WrapCode::Mandatory;
   return h;
 }
