@@ -365,9 +365,9 @@ namespace detail {
 // planar case instead: c_keep = x_keep, the other two on the ellipse section
 // x_keep = const. Newton in double to convergence, then two Newton steps in T
 // (implicit function theorem: first and second derivatives of t exact).
-template <class T>
-V3<T> closest_on_ellipsoid(const V3<T>& x, const V3<double>& s, int keep = -1, double* warm = nullptr) {
-  const V3<double> xv = value_of(x);
+// The multiplier t of closest_on_ellipsoid at the point xv, by Newton in
+// double to convergence (warm: start value, overwritten with the root).
+inline double closest_multiplier(const V3<double>& xv, const V3<double>& s, int keep, double* warm) {
   double smin2 = 1e300, rhs = 1.0;
   for (int i = 0; i < 3; ++i) {
     if (i == keep) { rhs -= (xv[i] / s[i]) * (xv[i] / s[i]); continue; }
@@ -397,6 +397,12 @@ V3<T> closest_on_ellipsoid(const V3<T>& x, const V3<double>& s, int keep = -1, d
     if (std::fabs(step) <= 1e-15 * (smin2 + std::fabs(t))) break;
   }
   if (warm) *warm = t;
+  return t;
+}
+
+template <class T>
+V3<T> closest_on_ellipsoid(const V3<T>& x, const V3<double>& s, int keep = -1, double* warm = nullptr) {
+  const double t = closest_multiplier(value_of(x), s, keep, warm);
   T tT = T(t);
   if (!std::is_same<T, double>::value) {
     T rhsT = T(1.0);
@@ -415,6 +421,45 @@ V3<T> closest_on_ellipsoid(const V3<T>& x, const V3<double>& s, int keep = -1, d
   }
   V3<T> c;
   for (int i = 0; i < 3; ++i) c[i] = i == keep ? x[i] : x[i] * (s[i] * s[i]) / (s[i] * s[i] + tT);
+  return c;
+}
+
+// First derivatives (Dual<double, N>): the values by the same double
+// operations as the generic one Newton step in T (bit-identical), the
+// derivatives by the implicit function theorem at the root t of g(t, x) = 0:
+// dt = -(dg/dx . dx) / (dg/dt), dc_i = (s_i^2 dx_i - c_i dt) / (s_i^2 + t).
+template <int N>
+V3<Dual<double, N>> closest_on_ellipsoid(const V3<Dual<double, N>>& x, const V3<double>& s, int keep = -1,
+                                         double* warm = nullptr) {
+  using D = Dual<double, N>;
+  const V3<double> xv = value_of(x);
+  const double t = closest_multiplier(xv, s, keep, warm);
+  double rhs = 1.0;
+  if (keep >= 0) rhs = rhs - (xv[keep] * (1.0 / s[keep])) * (xv[keep] * (1.0 / s[keep]));
+  double g = 0.0 - rhs, dg = 0.0;
+  std::array<double, 3> gx{};  // dg/dx_i at t
+  for (int i = 0; i < 3; ++i) {
+    if (i == keep) { gx[static_cast<std::size_t>(i)] = 2.0 * (xv[i] * (1.0 / s[i])) * (1.0 / s[i]); continue; }
+    const double den = s[i] * s[i] + t;
+    const double q = (s[i] * xv[i]) / den;
+    g = g + q * q;
+    dg = dg - 2.0 * q * q / den;
+    gx[static_cast<std::size_t>(i)] = 2.0 * q * s[i] / den;
+  }
+  const double t1 = t - g / dg;
+  std::array<double, N> dt{};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < N; ++j) dt[static_cast<std::size_t>(j)] -= gx[static_cast<std::size_t>(i)] * x[i].d[j] / dg;
+  V3<D> c;
+  for (int i = 0; i < 3; ++i) {
+    if (i == keep) { c[i] = x[i]; continue; }
+    const double ss = s[i] * s[i];
+    const double den1 = ss + t1;
+    D ci((xv[i] * ss) / den1);
+    for (int j = 0; j < N; ++j)
+      ci.d[static_cast<std::size_t>(j)] = (ss * x[i].d[j] - ci.v * dt[static_cast<std::size_t>(j)]) / den1;
+    c[i] = ci;
+  }
   return c;
 }
 
@@ -734,22 +779,24 @@ WrapHit<T> wrap_cylinder(const V3<T>& p1, const V3<T>& p2, double r, double L, i
   int sigma = value_of(arc_p) <= value_of(arc_m) ? 1 : -1;
   const bool shortest_cuts = value_of(sigma > 0 ? arc_p : arc_m) <= M_PI;
   if (constrained) {
+    // branch decisions on values (double: the same values as in T)
+    const double th1v = value_of(th1), a1v = value_of(a1);
     auto on_side = [&](int sg) {
-      const T arc = sg > 0 ? arc_p : arc_m;
-      const T mid = th1 + sg * (a1 + 0.5 * arc);
-      const V3<T> m(cos(mid), sin(mid), T(0.0));
-      return wrap_axis == 2 ? true : dsign(value_of(m[wrap_axis])) == wrap_sign;
+      const double arc = value_of(sg > 0 ? arc_p : arc_m);
+      const double mid = th1v + sg * (a1v + 0.5 * arc);
+      const V3<double> m(std::cos(mid), std::sin(mid), 0.0);
+      return wrap_axis == 2 ? true : dsign(m[wrap_axis]) == wrap_sign;
     };
     // The path leaves p1 towards the active quadrant: of the two tangent
     // points from p1 (th1 + a1 counter-clockwise, th1 - a1 clockwise), the one
     // on the active side fixes the direction, also when that is the long way
     // round (a path approaching from the far side). Only when both or neither
     // are active does the side of the arc's midpoint decide.
-    auto tangent_active = [&](const T& ang) {
-      const V3<T> m(cos(ang), sin(ang), T(0.0));
-      return wrap_axis == 2 || dsign(value_of(m[wrap_axis])) == wrap_sign;
+    auto tangent_active = [&](double ang) {
+      const V3<double> m(std::cos(ang), std::sin(ang), 0.0);
+      return wrap_axis == 2 || dsign(m[wrap_axis]) == wrap_sign;
     };
-    const bool r1_ccw = tangent_active(th1 + a1), r1_cw = tangent_active(th1 - a1);
+    const bool r1_ccw = tangent_active(th1v + a1v), r1_cw = tangent_active(th1v - a1v);
     const bool p_ok = on_side(1), m_ok = on_side(-1);
     if (r1_ccw && !r1_cw) sigma = 1;
     else if (r1_cw && !r1_ccw) sigma = -1;
