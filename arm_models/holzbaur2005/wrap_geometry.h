@@ -243,6 +243,68 @@ WrapHit<T> wrap_sphere(const V3<T>& p1, const V3<T>& p2, double R, int wrap_axis
 }
 
 namespace detail {
+// 16-point Gauss-Legendre sum of |s .* rho (-sin phi e1 + cos phi e2)| at
+// phi = mid + x_k half (wrap_over_plane's section length, before the factor
+// half). Generic scalar: evaluated in T.
+template <class T>
+T gl16_section_sum(const T& mid, const T& half, const T& rho, const V3<T>& e1, const V3<T>& e2, const V3<double>& s) {
+  using std::sin; using std::cos;
+  const double* xg = gl16_nodes();
+  const double* wg = gl16_weights();
+  T sum = T(0.0);
+  for (int k = 0; k < 8; ++k) {
+    for (int sgn = -1; sgn <= 1; sgn += 2) {
+      const T phi = mid + (sgn * xg[k]) * half;
+      sum = sum + wg[k] * norm(scaled(rho * ((-sin(phi)) * e1 + cos(phi) * e2), s));
+    }
+  }
+  return sum;
+}
+// First derivatives (Dual<double, N>): the value by the same double
+// operations as the generic sum (bit-identical), the derivatives by the chain
+// rule through six scalars: with a = |s.*e1|^2, b = (s.*e1).(s.*e2),
+// c = |s.*e2|^2, the integrand is f = rho sqrt(Q), Q = a S^2 - 2 b S C + c C^2
+// (S, C = sin, cos phi), so df = sqrt(Q) drho + rho / (2 sqrt(Q)) (S^2 da -
+// 2 S C db + C^2 dc + Q' (dmid + x dhalf)), Q' = dQ/dphi; the nodes run in
+// double and the N-vectors are combined once.
+template <int N>
+Dual<double, N> gl16_section_sum(const Dual<double, N>& mid, const Dual<double, N>& half, const Dual<double, N>& rho,
+                                 const V3<Dual<double, N>>& e1, const V3<Dual<double, N>>& e2, const V3<double>& s) {
+  using D = Dual<double, N>;
+  const double* xg = gl16_nodes();
+  const double* wg = gl16_weights();
+  const V3<D> se1 = scaled(e1, s), se2 = scaled(e2, s);
+  const D a = dot(se1, se1), b = dot(se1, se2), c = dot(se2, se2);
+  const V3<double> e1v = value_of(e1), e2v = value_of(e2);
+  const double midv = mid.v, halfv = half.v, rhov = rho.v;
+  double sum = 0.0, k_rho = 0.0, k_a = 0.0, k_b = 0.0, k_c = 0.0, k_mid = 0.0, k_half = 0.0;
+  for (int k = 0; k < 8; ++k) {
+    for (int sgn = -1; sgn <= 1; sgn += 2) {
+      const double x = sgn * xg[k];
+      const double phi = midv + x * halfv;
+      const double S = std::sin(phi), C = std::cos(phi);
+      sum = sum + wg[k] * norm(scaled(rhov * ((-S) * e1v + C * e2v), s));
+      const double Q = a.v * S * S - 2.0 * b.v * S * C + c.v * C * C;
+      const double sq = std::sqrt(Q);
+      const double g = wg[k] * rhov / (2.0 * sq);
+      const double dQ = 2.0 * (a.v - c.v) * S * C - 2.0 * b.v * (C * C - S * S);
+      k_rho += wg[k] * sq;
+      k_a += g * S * S;
+      k_b -= 2.0 * g * S * C;
+      k_c += g * C * C;
+      k_mid += g * dQ;
+      k_half += g * dQ * x;
+    }
+  }
+  D r(sum);
+  for (int i = 0; i < N; ++i)
+    r.d[static_cast<std::size_t>(i)] = k_rho * rho.d[i] + k_a * a.d[i] + k_b * b.d[i] + k_c * c.d[i] +
+                                       k_mid * mid.d[i] + k_half * half.d[i];
+  return r;
+}
+}  // namespace detail
+
+namespace detail {
 // The path of p1-p2 (scaled: u1, u2 outside the unit sphere) over the
 // ellipsoid of semi-axes s, in the plane through u1, u2 and the surface point
 // cu (scaled, on the unit sphere), over cu's side of the chord. Under
@@ -276,17 +338,8 @@ WrapHit<T> wrap_over_plane(const V3<T>& u1, const V3<T>& u2, const V3<T>& cu, co
   const T sweep = -sg * mag;
   h.r1 = scaled(cc + rho * (cos(phi1) * e1 + sin(phi1) * e2), s);
   h.r2 = scaled(cc + rho * (cos(phi1 + sweep) * e1 + sin(phi1 + sweep) * e2), s);
-  const double* xg = gl16_nodes();
-  const double* wg = gl16_weights();
-  T sum = T(0.0);
   const T half = 0.5 * sweep, mid = phi1 + half;
-  for (int k = 0; k < 8; ++k) {
-    for (int sgn = -1; sgn <= 1; sgn += 2) {
-      const T phi = mid + (sgn * xg[k]) * half;
-      sum = sum + wg[k] * norm(scaled(rho * ((-sin(phi)) * e1 + cos(phi) * e2), s));
-    }
-  }
-  h.arc_m = sum * (0.5 * mag);
+  h.arc_m = gl16_section_sum(mid, half, rho, e1, e2, s) * (0.5 * mag);
   h.code = WrapCode::Mandatory;
   return h;
 }
@@ -312,9 +365,9 @@ namespace detail {
 // planar case instead: c_keep = x_keep, the other two on the ellipse section
 // x_keep = const. Newton in double to convergence, then two Newton steps in T
 // (implicit function theorem: first and second derivatives of t exact).
-template <class T>
-V3<T> closest_on_ellipsoid(const V3<T>& x, const V3<double>& s, int keep = -1, double* warm = nullptr) {
-  const V3<double> xv = value_of(x);
+// The multiplier t of closest_on_ellipsoid at the point xv, by Newton in
+// double to convergence (warm: start value, overwritten with the root).
+inline double closest_multiplier(const V3<double>& xv, const V3<double>& s, int keep, double* warm) {
   double smin2 = 1e300, rhs = 1.0;
   for (int i = 0; i < 3; ++i) {
     if (i == keep) { rhs -= (xv[i] / s[i]) * (xv[i] / s[i]); continue; }
@@ -344,6 +397,12 @@ V3<T> closest_on_ellipsoid(const V3<T>& x, const V3<double>& s, int keep = -1, d
     if (std::fabs(step) <= 1e-15 * (smin2 + std::fabs(t))) break;
   }
   if (warm) *warm = t;
+  return t;
+}
+
+template <class T>
+V3<T> closest_on_ellipsoid(const V3<T>& x, const V3<double>& s, int keep = -1, double* warm = nullptr) {
+  const double t = closest_multiplier(value_of(x), s, keep, warm);
   T tT = T(t);
   if (!std::is_same<T, double>::value) {
     T rhsT = T(1.0);
@@ -362,6 +421,45 @@ V3<T> closest_on_ellipsoid(const V3<T>& x, const V3<double>& s, int keep = -1, d
   }
   V3<T> c;
   for (int i = 0; i < 3; ++i) c[i] = i == keep ? x[i] : x[i] * (s[i] * s[i]) / (s[i] * s[i] + tT);
+  return c;
+}
+
+// First derivatives (Dual<double, N>): the values by the same double
+// operations as the generic one Newton step in T (bit-identical), the
+// derivatives by the implicit function theorem at the root t of g(t, x) = 0:
+// dt = -(dg/dx . dx) / (dg/dt), dc_i = (s_i^2 dx_i - c_i dt) / (s_i^2 + t).
+template <int N>
+V3<Dual<double, N>> closest_on_ellipsoid(const V3<Dual<double, N>>& x, const V3<double>& s, int keep = -1,
+                                         double* warm = nullptr) {
+  using D = Dual<double, N>;
+  const V3<double> xv = value_of(x);
+  const double t = closest_multiplier(xv, s, keep, warm);
+  double rhs = 1.0;
+  if (keep >= 0) rhs = rhs - (xv[keep] * (1.0 / s[keep])) * (xv[keep] * (1.0 / s[keep]));
+  double g = 0.0 - rhs, dg = 0.0;
+  std::array<double, 3> gx{};  // dg/dx_i at t
+  for (int i = 0; i < 3; ++i) {
+    if (i == keep) { gx[static_cast<std::size_t>(i)] = 2.0 * (xv[i] * (1.0 / s[i])) * (1.0 / s[i]); continue; }
+    const double den = s[i] * s[i] + t;
+    const double q = (s[i] * xv[i]) / den;
+    g = g + q * q;
+    dg = dg - 2.0 * q * q / den;
+    gx[static_cast<std::size_t>(i)] = 2.0 * q * s[i] / den;
+  }
+  const double t1 = t - g / dg;
+  std::array<double, N> dt{};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < N; ++j) dt[static_cast<std::size_t>(j)] -= gx[static_cast<std::size_t>(i)] * x[i].d[j] / dg;
+  V3<D> c;
+  for (int i = 0; i < 3; ++i) {
+    if (i == keep) { c[i] = x[i]; continue; }
+    const double ss = s[i] * s[i];
+    const double den1 = ss + t1;
+    D ci((xv[i] * ss) / den1);
+    for (int j = 0; j < N; ++j)
+      ci.d[static_cast<std::size_t>(j)] = (ss * x[i].d[j] - ci.v * dt[static_cast<std::size_t>(j)]) / den1;
+    c[i] = ci;
+  }
   return c;
 }
 
@@ -681,22 +779,24 @@ WrapHit<T> wrap_cylinder(const V3<T>& p1, const V3<T>& p2, double r, double L, i
   int sigma = value_of(arc_p) <= value_of(arc_m) ? 1 : -1;
   const bool shortest_cuts = value_of(sigma > 0 ? arc_p : arc_m) <= M_PI;
   if (constrained) {
+    // branch decisions on values (double: the same values as in T)
+    const double th1v = value_of(th1), a1v = value_of(a1);
     auto on_side = [&](int sg) {
-      const T arc = sg > 0 ? arc_p : arc_m;
-      const T mid = th1 + sg * (a1 + 0.5 * arc);
-      const V3<T> m(cos(mid), sin(mid), T(0.0));
-      return wrap_axis == 2 ? true : dsign(value_of(m[wrap_axis])) == wrap_sign;
+      const double arc = value_of(sg > 0 ? arc_p : arc_m);
+      const double mid = th1v + sg * (a1v + 0.5 * arc);
+      const V3<double> m(std::cos(mid), std::sin(mid), 0.0);
+      return wrap_axis == 2 ? true : dsign(m[wrap_axis]) == wrap_sign;
     };
     // The path leaves p1 towards the active quadrant: of the two tangent
     // points from p1 (th1 + a1 counter-clockwise, th1 - a1 clockwise), the one
     // on the active side fixes the direction, also when that is the long way
     // round (a path approaching from the far side). Only when both or neither
     // are active does the side of the arc's midpoint decide.
-    auto tangent_active = [&](const T& ang) {
-      const V3<T> m(cos(ang), sin(ang), T(0.0));
-      return wrap_axis == 2 || dsign(value_of(m[wrap_axis])) == wrap_sign;
+    auto tangent_active = [&](double ang) {
+      const V3<double> m(std::cos(ang), std::sin(ang), 0.0);
+      return wrap_axis == 2 || dsign(m[wrap_axis]) == wrap_sign;
     };
-    const bool r1_ccw = tangent_active(th1 + a1), r1_cw = tangent_active(th1 - a1);
+    const bool r1_ccw = tangent_active(th1v + a1v), r1_cw = tangent_active(th1v - a1v);
     const bool p_ok = on_side(1), m_ok = on_side(-1);
     if (r1_ccw && !r1_cw) sigma = 1;
     else if (r1_cw && !r1_ccw) sigma = -1;
@@ -762,23 +862,44 @@ WrapHit<T> wrap_torus(const V3<T>& p1, const V3<T>& p2, double R, double rt, int
     if (f < fbest) { fbest = f; best = phi; }
   }
   if (fbest == 1e300) return WrapHit<T>{};
-  // Newton on g(phi) = d(dist2)/dphi / 2 = e . c' (e is normal to d), in T so
-  // that phi carries its exact (implicit-function) derivatives.
-  T phi = T(best);
+  // Newton on g(phi) = d(dist2)/dphi / 2 = e . c' (e is normal to d), in
+  // double to convergence; then newton_steps_for_derivatives<T>() steps in T
+  // from the converged phi* (implicit function theorem: dphi/dp = -g_p / g_phi
+  // at g = 0), whose value is reset to phi* so that the length is that of the
+  // double search.
+  const double ddv = dot(dv, dv);
+  double phiv = best;
   int extra = 0;
   for (int it = 0; it < 40 && extra < 3; ++it) {
-    const V3<T> c(R * cos(phi), R * sin(phi), T(0.0));
-    const V3<T> c1(-R * sin(phi), R * cos(phi), T(0.0));
-    const V3<T> c2(-R * cos(phi), -R * sin(phi), T(0.0));
-    const V3<T> w = c - p1;
-    const V3<T> e = w - (dot(w, d) / dd) * d;
-    const V3<T> e1 = c1 - (dot(c1, d) / dd) * d;
-    const T g = dot(e, c1);
-    const T H = dot(e1, c1) + dot(e, c2);
-    if (!(value_of(H) > 0.0)) break;
-    const T step = g / H;
-    phi = phi - step;
-    if (std::fabs(value_of(step)) < 1e-13) ++extra;
+    const double cp = std::cos(phiv), sp = std::sin(phiv);
+    const V3<double> c(R * cp, R * sp, 0.0);
+    const V3<double> c1(-R * sp, R * cp, 0.0);
+    const V3<double> c2(-R * cp, -R * sp, 0.0);
+    const V3<double> w = c - pv;
+    const V3<double> e = w - (dot(w, dv) / ddv) * dv;
+    const V3<double> e1 = c1 - (dot(c1, dv) / ddv) * dv;
+    const double g = dot(e, c1);
+    const double H = dot(e1, c1) + dot(e, c2);
+    if (!(H > 0.0)) break;
+    const double step = g / H;
+    phiv = phiv - step;
+    if (std::fabs(step) < 1e-13) ++extra;
+  }
+  T phi = T(phiv);
+  if (!std::is_same<T, double>::value) {
+    for (int it = 0; it < detail::newton_steps_for_derivatives<T>(); ++it) {
+      const T cp = cos(phi), sp = sin(phi);
+      const V3<T> c(R * cp, R * sp, T(0.0));
+      const V3<T> c1(-R * sp, R * cp, T(0.0));
+      const V3<T> c2(-R * cp, -R * sp, T(0.0));
+      const V3<T> w = c - p1;
+      const V3<T> e = w - (dot(w, d) / dd) * d;
+      const V3<T> e1 = c1 - (dot(c1, d) / dd) * d;
+      const T H = dot(e1, c1) + dot(e, c2);
+      if (!(value_of(H) > 0.0)) break;
+      phi = phi - dot(e, c1) / H;
+    }
+    set_value(phi, phiv);
   }
   // Cylinder frame: origin c on the ring, x towards the torus axis, y = -z_torus, z = x cross y.
   const V3<T> c(R * cos(phi), R * sin(phi), T(0.0));
